@@ -1,0 +1,51 @@
+//! Exact subdivision depth of binary subdivision schemes.
+//!
+//! This crate implements, in exact rational arithmetic, the method of Shahzad, Khan, Ghaffar,
+//! Mustafa, Nisar and Baleanu, *A Novel Numerical Algorithm to Estimate the Subdivision Depth of
+//! Binary Subdivision Schemes* (Symmetry 2020, 12, 66): the convolution constants `D_{k0}`
+//! (eqs. 8-15) and `F_{k0}`, `G_{k0}` (eqs. 16-22), in two modes:
+//!
+//! - [`Mode::Paper`] reproduces the published numbers exactly, conventions included;
+//! - [`Mode::Sound`] (the default) gives the mathematically valid constants: the norms of the
+//!   true difference operator, which the paper's Table 1 and Table 7 are not always.
+//!
+//! Every number is an [`Exact`] rational that carries its `f64` only for display.
+//!
+//! # Examples
+//!
+//! ```
+//! use subdepth_core::{presets::preset, Scheme, Mode, constants::curve_constants};
+//! use subdepth_core::expr::Bindings;
+//!
+//! // A preset, in both modes: the 3-point scheme (29) of the paper.
+//! let dlm3 = preset("dlm3").unwrap().scheme::<&str>(&[]).unwrap();
+//! let paper = curve_constants(&dlm3, Mode::Paper, 5).unwrap();
+//! let sound = curve_constants(&dlm3, Mode::Sound, 5).unwrap();
+//! assert_eq!(paper[3].d.to_string(), "1079/2048"); // Table 1's D_4 ≈ 0.52686 …
+//! assert_eq!(sound[3].d.to_string(), "39/64");     // … but the true ‖S^4‖∞ is 0.609375.
+//!
+//! // A hand-typed mask with a parameter.
+//! let mut w = Bindings::new();
+//! w.insert("w".into(), subdepth_core::expr::parse_value("1/16").unwrap());
+//! let s = Scheme::parse(&["0", "1", "0", "0"], &["-w", "1/2 + w", "1/2 + w", "-w"], &w, false)
+//!     .unwrap();
+//! let d = curve_constants(&s, Mode::Sound, 2).unwrap();
+//! assert_eq!(d[0].d.to_string(), "5/8");
+//! ```
+//!
+//! # Feature flags
+//!
+//! - `serde` (default): `Serialize`/`Deserialize` for results; exact values serialise as
+//!   `{"exact": "p/q", "value": 0.5}`.
+
+pub mod constants;
+pub mod convolution;
+pub mod difference;
+pub mod exact;
+pub mod expr;
+pub mod presets;
+pub mod scheme;
+
+pub use constants::{Constants, Mode};
+pub use exact::Exact;
+pub use scheme::Scheme;
