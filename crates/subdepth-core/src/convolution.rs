@@ -731,8 +731,10 @@ mod tests {
         let ints: Vec<i128> = m.coeffs.iter().map(|c| c.to_i128().unwrap()).collect();
         let mut best = empty_best::<i128>(1, 8);
         let mut w = Walk::new(vec![ints], 8);
-        let mut v = exact_visitor(&mut best, false);
-        while !w.run(1000, &mut v) {}
+        {
+            let mut v = exact_visitor(&mut best, false);
+            while !w.run(1000, &mut v) {}
+        }
         let mut job = NormsJob::new(&[mask.clone()], 8);
         // Force the float stage.
         let fm: Vec<Vec<f64>> = vec![mask.iter().map(crate::exact::to_f64).collect()];

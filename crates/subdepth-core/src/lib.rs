@@ -37,6 +37,7 @@
 //!
 //! - `serde` (default): `Serialize`/`Deserialize` for results; exact values serialise as
 //!   `{"exact": "p/q", "value": 0.5}`.
+//! - `published` (default): the paper's Tables 1-12 as data ([`published`]).
 
 pub mod constants;
 pub mod convolution;
@@ -44,6 +45,9 @@ pub mod difference;
 pub mod exact;
 pub mod expr;
 pub mod presets;
+#[cfg(feature = "published")]
+pub mod published;
+pub mod request;
 pub mod scheme;
 
 pub use constants::{Constants, Mode};

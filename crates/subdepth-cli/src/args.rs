@@ -1,0 +1,104 @@
+//! Command-line arguments (clap), shared by every subcommand.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use subdepth_core::Mode;
+use subdepth_core::presets::parse_param_arg;
+use subdepth_core::request::{ParamValue, SchemeSpec};
+
+/// Exact subdivision depth of binary subdivision schemes (Shahzad et al., Symmetry 2020).
+#[derive(Parser, Debug)]
+#[command(name = "subdepth", version, about, long_about = None)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum Command {
+    /// List the preset schemes, their rules and equations.
+    Schemes(SchemesArgs),
+    /// The constants D_k0 (eq. 15) and F_k0, G_k0 (eqs. 21-22) for k0 = 1..K.
+    Constants(ConstantsArgs),
+}
+
+/// Arguments of `schemes`.
+#[derive(Args, Debug)]
+pub(crate) struct SchemesArgs {
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+/// Which scheme: a preset or two hand-typed rules.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct SchemeArgs {
+    /// A preset name (see `subdepth schemes`).
+    #[arg(long, conflicts_with_all = ["a0", "a1"], required_unless_present_any = ["a0", "a1"])]
+    pub(crate) scheme: Option<String>,
+    /// A parameter value, name=VALUE (exact expression), repeatable.
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub(crate) params: Vec<String>,
+    /// The even rule a0 as comma-separated exact expressions ("3/4, 1/4").
+    #[arg(long, requires = "a1", allow_hyphen_values = true)]
+    pub(crate) a0: Option<String>,
+    /// The odd rule a1 as comma-separated exact expressions ("1/4, 3/4").
+    #[arg(long, requires = "a0", allow_hyphen_values = true)]
+    pub(crate) a1: Option<String>,
+    /// Pad the shorter hand-typed rule with zeros.
+    #[arg(long)]
+    pub(crate) pad: bool,
+}
+
+impl SchemeArgs {
+    /// The request-level scheme spec.
+    pub(crate) fn spec(&self) -> Result<SchemeSpec, String> {
+        let mut params = std::collections::BTreeMap::new();
+        for p in &self.params {
+            let (n, v) = parse_param_arg(p).map_err(|e| e.to_string())?;
+            params.insert(n, ParamValue::Text(v));
+        }
+        let split = |s: &Option<String>| s.as_deref().map(subdepth_core::expr::split_list);
+        Ok(SchemeSpec {
+            scheme: self.scheme.clone(),
+            params,
+            a0: split(&self.a0),
+            a1: split(&self.a1),
+            pad: self.pad,
+        })
+    }
+}
+
+/// The mode flag.
+#[derive(ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) enum ModeArg {
+    /// The mathematically valid bound (default).
+    #[default]
+    Sound,
+    /// The paper's numbers as published.
+    Paper,
+}
+
+impl From<ModeArg> for Mode {
+    fn from(m: ModeArg) -> Mode {
+        match m {
+            ModeArg::Sound => Mode::Sound,
+            ModeArg::Paper => Mode::Paper,
+        }
+    }
+}
+
+/// Arguments of `constants`.
+#[derive(Args, Debug)]
+pub(crate) struct ConstantsArgs {
+    #[command(flatten)]
+    pub(crate) scheme: SchemeArgs,
+    /// Largest k0 (default 5, as the paper).
+    #[arg(long = "k0", value_name = "K", default_value_t = 5)]
+    pub(crate) k0: usize,
+    /// sound (default) or paper.
+    #[arg(long, value_enum, default_value_t = ModeArg::Sound)]
+    pub(crate) mode: ModeArg,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
