@@ -1,0 +1,111 @@
+//! The JSON interface behind `window.subdepth`: the same request and report shapes as the
+//! CLI's `--json` (they are `subdepth_core::request`'s types), and the tables the UI shows.
+//!
+//! Nothing here panics or throws: a bad request gives `{"error": "…"}`.
+
+use std::cell::RefCell;
+
+use subdepth_core::request::{ConstantsReport, ConstantsRequest};
+
+/// `{"error": message}` as JSON text.
+pub fn error_json(message: &str) -> String {
+    serde_json::json!({ "error": message }).to_string()
+}
+
+/// Runs a constants request given as JSON and returns the report as JSON (the shape of
+/// `subdepth constants --json`), or `{"error": …}`.
+///
+/// ```
+/// let out = subdepth_web::api::constants_json(r#"{"scheme": "chaikin", "k0": 2}"#);
+/// assert!(out.contains(r#""exact":"1/4""#), "{out}");
+/// let bad = subdepth_web::api::constants_json(r#"{"scheme": "nope"}"#);
+/// assert!(bad.starts_with(r#"{"error":"#), "{bad}");
+/// ```
+pub fn constants_json(request: &str) -> String {
+    let req: ConstantsRequest = match serde_json::from_str(request) {
+        Ok(r) => r,
+        Err(e) => return error_json(&format!("bad request: {e}")),
+    };
+    match req.run() {
+        Ok(report) => to_json(&report),
+        Err(e) => error_json(&e.to_string()),
+    }
+}
+
+/// Runs a depth request (issue 3's `DepthRequest`) given as JSON; see [`crate::adapter`].
+pub fn depth_json(request: &str) -> String {
+    crate::adapter::depth_json(request)
+}
+
+fn to_json<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_else(|e| error_json(&format!("cannot serialise: {e}")))
+}
+
+/// What the UI currently shows, as `window.subdepth.state()` returns it.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct ShownState {
+    /// The permalink fragment of the settings the tables belong to.
+    pub permalink: String,
+    /// `"idle"`, `"running"`, `"done"` or `"error"`.
+    pub status: &'static str,
+    /// The request behind the constants table.
+    pub request: Option<ConstantsRequest>,
+    /// The constants table, exactly as [`constants_json`] would return it.
+    pub constants: Option<ConstantsReport>,
+    /// The depth table (issue 3's `DepthReport` JSON), when available.
+    pub depth: Option<serde_json::Value>,
+    /// The error shown instead of a table, if any.
+    pub error: Option<String>,
+}
+
+thread_local! {
+    static SHOWN: RefCell<String> = RefCell::new(to_json(&ShownState { status: "idle", ..Default::default() }));
+}
+
+/// Records what the UI shows (called by the app whenever its tables change).
+pub fn publish(state: &ShownState) {
+    let json = to_json(state);
+    SHOWN.with(|s| *s.borrow_mut() = json);
+}
+
+/// The last published [`ShownState`] as JSON.
+pub fn state_json() -> String {
+    SHOWN.with(|s| s.borrow().clone())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_shape_as_the_report() {
+        let req = r#"{"scheme": "dlm3", "k0": 5, "mode": "paper"}"#;
+        let out: serde_json::Value = serde_json::from_str(&constants_json(req)).unwrap();
+        assert_eq!(out["mode"], "paper");
+        assert_eq!(out["curve"][3]["D"]["exact"], "1079/2048");
+        let direct = serde_json::from_str::<ConstantsRequest>(req)
+            .unwrap()
+            .run()
+            .unwrap();
+        assert_eq!(out, serde_json::to_value(direct).unwrap());
+    }
+
+    #[test]
+    fn errors_are_json() {
+        for bad in [
+            "not json",
+            r#"{"scheme": "chaikin", "k0": 0}"#,
+            r#"{"a0": ["3/4", "v"], "a1": ["1/4", "3/4"]}"#,
+            r#"{"scheme": "chaikin", "mode": "loud"}"#,
+            "[]",
+        ] {
+            let v: serde_json::Value = serde_json::from_str(&constants_json(bad)).unwrap();
+            assert!(v["error"].is_string(), "{bad}: {v}");
+        }
+        let v: serde_json::Value = serde_json::from_str(&constants_json(
+            r#"{"a0": ["3/4", "v"], "a1": ["1/4", "3/4"]}"#,
+        ))
+        .unwrap();
+        assert_eq!(v["error"], "a0[1]: unknown name 'v' at column 1");
+    }
+}

@@ -1,0 +1,565 @@
+//! The calculator's UI: mask editor, settings, tables, plot. It holds no mathematics: every
+//! number comes from `subdepth-core`; this file only lays them out.
+
+use subdepth_core::Mode;
+use subdepth_core::exact::to_f64;
+use subdepth_core::expr::{Bindings, parse_expr, parse_value};
+use subdepth_core::presets::PRESETS;
+use subdepth_core::request::{ConstantsReport, ConstantsRequest};
+use subdepth_core::scheme::Scheme;
+
+use crate::api::{ShownState, publish};
+use crate::compute::{Computation, FRAME_BUDGET};
+use crate::export;
+use crate::model::{Kind, PAGE_MAX_K0, Settings};
+use crate::plot;
+
+/// The red of inline errors.
+const ERROR: egui::Color32 = egui::Color32::from_rgb(230, 70, 60);
+
+/// Problems with what the user typed, found before computing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Validation {
+    /// Per entry of `a0`, its error.
+    pub a0: Vec<Option<String>>,
+    /// Per entry of `a1`, its error.
+    pub a1: Vec<Option<String>>,
+    /// Per parameter, its error.
+    pub params: Vec<(String, String)>,
+    /// The eq. (2) / length verdict of the core: `Ok(())` when the rules form a scheme.
+    pub scheme: Result<(), String>,
+}
+
+impl Default for Validation {
+    fn default() -> Self {
+        Validation {
+            a0: Vec::new(),
+            a1: Vec::new(),
+            params: Vec::new(),
+            scheme: Ok(()),
+        }
+    }
+}
+
+impl Validation {
+    /// Checks every field with the core's parser, so each bad field gets its own message.
+    pub fn of(s: &Settings) -> Self {
+        let mut b = Bindings::new();
+        let mut params = Vec::new();
+        for (k, v) in &s.params {
+            match parse_value(v) {
+                Ok(x) => {
+                    b.insert(k.clone(), x);
+                }
+                Err(e) => params.push((k.clone(), format!("parameter {k}: {e}"))),
+            }
+        }
+        let field = |rule: &str, texts: &[String]| -> Vec<Option<String>> {
+            texts
+                .iter()
+                .enumerate()
+                .map(|(i, t)| parse_expr(t, &b).err().map(|e| format!("{rule}[{i}]: {e}")))
+                .collect()
+        };
+        let a0 = field("a0", &s.a0);
+        let a1 = field("a1", &s.a1);
+        let scheme = Scheme::parse(&s.a0, &s.a1, &b, false)
+            .map(|_| ())
+            .map_err(|e| e.to_string());
+        Validation {
+            a0,
+            a1,
+            params,
+            scheme,
+        }
+    }
+}
+
+/// Text for the user after an action (copy, download).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Notice(pub String);
+
+/// The calculator.
+pub struct CalcApp {
+    /// What the user set.
+    pub settings: Settings,
+    /// Problems with a permalink that was opened.
+    pub link_problems: Vec<String>,
+    request: Option<ConstantsRequest>,
+    computation: Computation,
+    validation: Validation,
+    validated: Option<Settings>,
+    /// The last text copied (also handed to the clipboard).
+    pub last_copy: Option<String>,
+    /// The last file offered for download: (name, content).
+    pub last_download: Option<(String, String)>,
+    notice: Notice,
+    theme_applied: Option<bool>,
+}
+
+impl Default for CalcApp {
+    fn default() -> Self {
+        Self::new(Settings::default())
+    }
+}
+
+impl CalcApp {
+    /// An app showing `settings`.
+    pub fn new(settings: Settings) -> Self {
+        CalcApp {
+            settings,
+            link_problems: Vec::new(),
+            request: None,
+            computation: Computation::Failed(String::new()),
+            validation: Validation::default(),
+            validated: None,
+            last_copy: None,
+            last_download: None,
+            notice: Notice::default(),
+            theme_applied: None,
+        }
+    }
+
+    /// An app restored from a permalink fragment.
+    pub fn from_fragment(fragment: &str) -> Self {
+        let (s, problems) = Settings::from_fragment(fragment);
+        let mut app = Self::new(s);
+        app.link_problems = problems;
+        app
+    }
+
+    /// The report currently shown, if the computation is done.
+    pub fn report(&self) -> Option<&ConstantsReport> {
+        self.computation.report()
+    }
+
+    /// The permalink fragment of the current settings.
+    pub fn fragment(&self) -> String {
+        self.settings.to_fragment()
+    }
+
+    /// Starts a new computation when the settings changed, and advances the current one by at
+    /// most one frame's budget. Returns true while computing.
+    pub fn tick(&mut self) -> bool {
+        if self.validated.as_ref() != Some(&self.settings) {
+            self.validation = Validation::of(&self.settings);
+            self.validated = Some(self.settings.clone());
+        }
+        let req = self.settings.constants_request();
+        if self.request.as_ref() != Some(&req) {
+            self.computation = Computation::start(&req);
+            self.request = Some(req);
+            self.publish();
+        }
+        let was_running = matches!(self.computation, Computation::Running { .. });
+        let running = self.computation.advance(FRAME_BUDGET);
+        if was_running && !running {
+            self.publish();
+        }
+        running
+    }
+
+    fn publish(&self) {
+        let (status, error) = match &self.computation {
+            Computation::Running { .. } => ("running", None),
+            Computation::Done(_) => ("done", None),
+            Computation::Failed(e) => ("error", Some(e.clone())),
+        };
+        publish(&ShownState {
+            permalink: self.fragment(),
+            status,
+            request: self.request.clone(),
+            constants: self.report().cloned(),
+            depth: None,
+            error,
+        });
+    }
+
+    fn copy(&mut self, ctx: &egui::Context, what: &str, text: String) {
+        ctx.copy_text(text.clone());
+        self.last_copy = Some(text);
+        self.notice = Notice(format!("Copied the {what} to the clipboard."));
+    }
+
+    fn download(&mut self, name: &str, mime: &str, content: String) {
+        #[cfg(target_arch = "wasm32")]
+        crate::web::download(name, mime, &content);
+        let _ = mime;
+        self.notice = Notice(format!("Downloaded {name}."));
+        self.last_download = Some((name.to_string(), content));
+    }
+
+    /// The whole page.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        if self.theme_applied != Some(self.settings.dark) {
+            ctx.set_theme(if self.settings.dark {
+                egui::Theme::Dark
+            } else {
+                egui::Theme::Light
+            });
+            self.theme_applied = Some(self.settings.dark);
+        }
+        if self.tick() {
+            ctx.request_repaint();
+        }
+        egui::CentralPanel::default().show(ui, |ui| {
+            self.top_bar(ui);
+            ui.separator();
+            egui::ScrollArea::vertical()
+                .auto_shrink([false, false])
+                .show(ui, |ui| {
+                    ui.set_max_width(ui.available_width().min(980.0));
+                    for p in &self.link_problems {
+                        ui.colored_label(ERROR, format!("Permalink: {p}"));
+                    }
+                    egui::CollapsingHeader::new("Scheme")
+                        .default_open(true)
+                        .show(ui, |ui| self.scheme_editor(ui));
+                    egui::CollapsingHeader::new("Settings")
+                        .default_open(true)
+                        .show(ui, |ui| self.settings_ui(ui));
+                    egui::CollapsingHeader::new("Constants")
+                        .default_open(true)
+                        .show(ui, |ui| self.constants_ui(ui));
+                    egui::CollapsingHeader::new("Depth table")
+                        .default_open(true)
+                        .show(ui, |ui| self.depth_ui(ui));
+                    egui::CollapsingHeader::new("Plot")
+                        .default_open(true)
+                        .show(ui, |ui| self.plot_ui(ui));
+                    egui::CollapsingHeader::new("Subdivision")
+                        .default_open(false)
+                        .show(ui, |ui| self.subdivision_ui(ui));
+                    ui.add_space(8.0);
+                    ui.small(
+                        "Method: Shahzad, Khan, Ghaffar, Mustafa, Nisar, Baleanu, Symmetry 2020, 12, 66. \
+                         All numbers are exact rationals from subdepth-core.",
+                    );
+                });
+        });
+    }
+
+    fn top_bar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.heading("subdepth");
+            ui.label("subdivision depth calculator");
+            let theme = if self.settings.dark {
+                "Light theme"
+            } else {
+                "Dark theme"
+            };
+            if ui.button(theme).clicked() {
+                self.settings.dark = !self.settings.dark;
+            }
+            if ui.button("Copy permalink").clicked() {
+                let link = format!("#{}", self.fragment());
+                let full = crate::platform_url(&link);
+                self.copy(&ui.ctx().clone(), "permalink", full);
+            }
+        });
+        if !self.notice.0.is_empty() {
+            ui.small(&self.notice.0);
+        }
+    }
+
+    fn scheme_editor(&mut self, ui: &mut egui::Ui) {
+        let active = self.settings.active_preset();
+        let shown = match (active, &self.settings.preset) {
+            (Some(p), _) => p.name.to_string(),
+            (None, Some(name)) => format!("{name} (edited)"),
+            (None, None) => "typed by hand".to_string(),
+        };
+        ui.horizontal_wrapped(|ui| {
+            let label = ui.label("Preset:");
+            egui::ComboBox::from_id_salt("preset")
+                .selected_text(shown)
+                .show_ui(ui, |ui| {
+                    for p in PRESETS {
+                        if ui
+                            .selectable_label(active.map(|a| a.name) == Some(p.name), p.name)
+                            .on_hover_text(p.title)
+                            .clicked()
+                        {
+                            self.settings.load_preset(p);
+                        }
+                    }
+                })
+                .response
+                .labelled_by(label.id);
+        });
+        if let Some(p) = active {
+            ui.small(format!("{} — {}", p.title, p.source));
+        }
+        // Parameters: a slider for exploring, an exact text for the value used.
+        let names: Vec<String> = self.settings.params.keys().cloned().collect();
+        for name in names {
+            ui.horizontal_wrapped(|ui| {
+                let label = ui.label(format!("{name} ="));
+                let text = self.settings.params.get_mut(&name).expect("listed");
+                let bad = self.validation.params.iter().any(|(k, _)| *k == name);
+                ui.add(
+                    egui::TextEdit::singleline(text)
+                        .desired_width(90.0)
+                        .text_color_opt(bad.then_some(ERROR)),
+                )
+                .labelled_by(label.id);
+                let mut x = parse_value(text).map(|v| to_f64(&v)).unwrap_or(0.0);
+                let hi = (x.abs() * 2.0).max(0.25);
+                let slider = ui
+                    .add(egui::Slider::new(&mut x, -hi..=hi).show_value(false))
+                    .on_hover_text(format!("slider for {name}"));
+                if slider.changed() {
+                    *text = short_decimal(x);
+                }
+            });
+        }
+        for (_, e) in &self.validation.params {
+            ui.colored_label(ERROR, e);
+        }
+        // The two rules, one field per coefficient.
+        for rule in 0..2 {
+            let name = if rule == 0 { "a0" } else { "a1" };
+            let what = if rule == 0 { "even rule" } else { "odd rule" };
+            ui.label(format!("{name} ({what})"));
+            ui.horizontal_wrapped(|ui| {
+                let errors = if rule == 0 {
+                    self.validation.a0.clone()
+                } else {
+                    self.validation.a1.clone()
+                };
+                let texts = if rule == 0 {
+                    &mut self.settings.a0
+                } else {
+                    &mut self.settings.a1
+                };
+                for (i, t) in texts.iter_mut().enumerate() {
+                    let bad = errors.get(i).is_some_and(|e| e.is_some());
+                    let label = ui.small(format!("{name}[{i}]"));
+                    ui.add(
+                        egui::TextEdit::singleline(t)
+                            .desired_width(64.0)
+                            .text_color_opt(bad.then_some(ERROR)),
+                    )
+                    .labelled_by(label.id);
+                }
+                if ui
+                    .small_button("+")
+                    .on_hover_text(format!("add an entry to {name}"))
+                    .clicked()
+                {
+                    texts.push("0".into());
+                }
+                if texts.len() > 1
+                    && ui
+                        .small_button("−")
+                        .on_hover_text(format!("remove the last entry of {name}"))
+                        .clicked()
+                {
+                    texts.pop();
+                }
+            });
+            let errors = if rule == 0 {
+                &self.validation.a0
+            } else {
+                &self.validation.a1
+            };
+            for e in errors.iter().flatten() {
+                ui.colored_label(ERROR, e);
+            }
+        }
+        let entry_errors = self
+            .validation
+            .a0
+            .iter()
+            .chain(&self.validation.a1)
+            .any(|e| e.is_some());
+        match &self.validation.scheme {
+            Ok(()) => {
+                ui.label("eq. (2) holds: Σ a0 = Σ a1 = 1");
+            }
+            Err(e) if !entry_errors => {
+                ui.colored_label(ERROR, format!("eq. (2) check: {e}"));
+            }
+            Err(_) => {}
+        }
+    }
+
+    fn settings_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            let label = ui.label("K (max k0):");
+            ui.add(egui::DragValue::new(&mut self.settings.k0).range(1..=PAGE_MAX_K0))
+                .labelled_by(label.id);
+        });
+        ui.small(format!(
+            "K is capped at {PAGE_MAX_K0}: the walk visits 2^(K+1) residue classes, so each +1 doubles the time (K = 22 takes minutes)."
+        ));
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Mode:");
+            ui.radio_value(&mut self.settings.mode, Mode::Sound, "sound")
+                .on_hover_text("valid bounds: the true difference operator");
+            ui.radio_value(&mut self.settings.mode, Mode::Paper, "paper")
+                .on_hover_text("the paper's numbers exactly as published (Tables 1 and 7)");
+        });
+        ui.small(match self.settings.mode {
+            Mode::Sound => "Sound mode: the norms of the true difference operator, valid upper bounds.",
+            Mode::Paper => "Paper mode: reproduces the published tables; for k0 ≥ 2 these are not always bounds.",
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Kind:");
+            ui.radio_value(&mut self.settings.kind, Kind::Curve, "curve (D_k0)");
+            ui.radio_value(
+                &mut self.settings.kind,
+                Kind::Surface,
+                "surface (F_k0, G_k0)",
+            );
+        });
+        ui.horizontal_wrapped(|ui| {
+            let label = ui.label(if self.settings.kind == Kind::Curve {
+                "β:"
+            } else {
+                "ψ:"
+            });
+            ui.add(egui::TextEdit::singleline(&mut self.settings.beta).desired_width(90.0))
+                .labelled_by(label.id);
+            let label = ui.label("ε values:");
+            ui.add(egui::TextEdit::singleline(&mut self.settings.eps).desired_width(220.0))
+                .labelled_by(label.id);
+        });
+    }
+
+    fn constants_ui(&mut self, ui: &mut egui::Ui) {
+        match &self.computation {
+            Computation::Failed(e) => {
+                ui.colored_label(ERROR, e);
+                return;
+            }
+            Computation::Running { .. } => {
+                ui.add(
+                    egui::ProgressBar::new(self.computation.fraction() as f32)
+                        .show_percentage()
+                        .text(format!("computing k0 = 1..{} …", self.settings.k0)),
+                );
+                return;
+            }
+            Computation::Done(_) => {}
+        }
+        let Some(report) = self.report().cloned() else {
+            return;
+        };
+        let table = export::constants_table(&report, self.settings.kind);
+        ui.strong(&table.caption);
+        egui::ScrollArea::horizontal()
+            .id_salt("constants-scroll")
+            .show(ui, |ui| {
+                egui::Grid::new("constants")
+                    .striped(true)
+                    .num_columns(table.header.len())
+                    .show(ui, |ui| {
+                        for h in &table.header {
+                            ui.strong(h);
+                        }
+                        ui.end_row();
+                        for r in &table.rows {
+                            for c in r {
+                                ui.label(c);
+                            }
+                            ui.end_row();
+                        }
+                    });
+            });
+        let fc = match self.settings.kind {
+            Kind::Curve => report.first_contractive.curve,
+            Kind::Surface => report.first_contractive.surface,
+        };
+        ui.small(match fc {
+            Some(k) => format!("First contractive k0 ({} mode): {k}", report.mode),
+            None => format!(
+                "No k0 ≤ {} is contractive ({} mode): no depth bound from these constants.",
+                report.k0, report.mode
+            ),
+        });
+        ui.horizontal_wrapped(|ui| {
+            let ctx = ui.ctx().clone();
+            if ui.button("Copy CSV").clicked() {
+                self.copy(&ctx, "CSV table", export::to_csv(&table));
+            }
+            if ui.button("Copy LaTeX").clicked() {
+                self.copy(&ctx, "LaTeX table", export::to_latex(&table));
+            }
+            if ui.button("Copy JSON").clicked() {
+                self.copy(&ctx, "JSON report", export::to_json(&report));
+            }
+        });
+    }
+
+    fn depth_ui(&mut self, ui: &mut egui::Ui) {
+        if !crate::adapter::HAS_DEPTH {
+            ui.small("The depth table (rows k0, columns ε) arrives with the core's depth module.");
+        }
+    }
+
+    fn subdivision_ui(&mut self, ui: &mut egui::Ui) {
+        ui.small("The refinement view arrives with the core's refine module.");
+    }
+
+    /// The figure the plot section shows.
+    pub fn figure(&self) -> Option<plot::Figure> {
+        let report = self.report()?;
+        let mode = report.mode.as_str();
+        let points: Vec<(f64, f64)> = match self.settings.kind {
+            Kind::Curve => report
+                .curve
+                .iter()
+                .map(|c| (c.k0 as f64, c.d.value()))
+                .collect(),
+            Kind::Surface => report
+                .surface
+                .iter()
+                .map(|c| (c.k0 as f64, c.fg.value()))
+                .collect(),
+        };
+        let name = match self.settings.kind {
+            Kind::Curve => "D_k0",
+            Kind::Surface => "F_k0 G_k0",
+        };
+        Some(plot::Figure {
+            title: format!("{name} against k0 ({mode} mode)"),
+            x_label: "k0".into(),
+            y_label: format!("{name} (log scale)"),
+            log_x: false,
+            log_y: true,
+            series: vec![plot::Series {
+                label: format!("{name} ({mode})"),
+                points,
+                dashed: report.mode == Mode::Paper,
+            }],
+        })
+    }
+
+    fn plot_ui(&mut self, ui: &mut egui::Ui) {
+        let Some(fig) = self.figure() else {
+            ui.small("The plot appears when the constants are computed.");
+            return;
+        };
+        let w = ui.available_width().clamp(200.0, 900.0);
+        let h = (w * 0.6).clamp(180.0, 420.0);
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(w, h), egui::Sense::hover());
+        plot::paint(ui.painter(), rect, &fig, self.settings.dark);
+        if ui.button("Download SVG").clicked() {
+            let svg = plot::to_svg(&fig, (800, 500));
+            self.download("subdepth-plot.svg", "image/svg+xml", svg);
+        }
+    }
+}
+
+/// A short exact decimal for a slider value (4 significant decimals).
+fn short_decimal(x: f64) -> String {
+    let s = format!("{x:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() || s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}

@@ -1,0 +1,28 @@
+//! The subdepth web calculator: enter a mask, see the `D_k0` (or `F_k0`, `G_k0`) tables, plot
+//! them, copy them as CSV, LaTeX or JSON, and share the whole state as a permalink.
+//!
+//! The app ([`app::CalcApp`]) is plain egui and compiles natively, so its UI logic is tested with
+//! `egui_kittest`; [`web`] (wasm32 only) runs it with eframe in a canvas and exposes
+//! `window.subdepth` (see `web/index.html`). All numbers come from `subdepth-core`.
+
+pub mod adapter;
+pub mod api;
+pub mod app;
+pub mod compute;
+pub mod export;
+pub mod model;
+pub mod plot;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+
+/// The full URL for a fragment `#…`: the page's own address on the web, the fragment natively.
+pub fn platform_url(fragment: &str) -> String {
+    #[cfg(target_arch = "wasm32")]
+    {
+        web::page_url(fragment)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        fragment.to_string()
+    }
+}

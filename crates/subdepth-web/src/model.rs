@@ -1,0 +1,316 @@
+//! The page's whole state as plain data, its permalink (the URL fragment) and the core request
+//! it stands for. Nothing here computes: every number comes from `subdepth-core`.
+
+use std::collections::BTreeMap;
+
+use subdepth_core::Mode;
+use subdepth_core::constants::MAX_K0;
+use subdepth_core::presets::{PRESETS, Preset, preset};
+use subdepth_core::request::{ConstantsRequest, ParamValue, SchemeSpec};
+
+/// The preset loaded when nothing else is asked for.
+pub const DEFAULT_PRESET: &str = "chaikin";
+
+/// The largest K the page offers without asking: the walk visits `2^(K+1)` residue classes, so
+/// each step of K doubles the time. The core accepts up to [`MAX_K0`].
+pub const PAGE_MAX_K0: usize = MAX_K0;
+
+/// Curves (`D_k0`) or surfaces (`F_k0`, `G_k0`, their constant).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Kind {
+    /// Curves: Lemma 1, `D_k0`.
+    #[default]
+    Curve,
+    /// Tensor-product surfaces: Lemma 2, `F_k0`, `G_k0`.
+    Surface,
+}
+
+impl Kind {
+    /// `"curve"` or `"surface"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Kind::Curve => "curve",
+            Kind::Surface => "surface",
+        }
+    }
+}
+
+/// Everything the user can set; the permalink encodes all of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// The preset the rules came from (`None`: typed by hand).
+    pub preset: Option<String>,
+    /// The rule `a0`, one expression text per field.
+    pub a0: Vec<String>,
+    /// The rule `a1`, one expression text per field.
+    pub a1: Vec<String>,
+    /// Parameter values as exact expression texts (`w = "3/40"`).
+    pub params: BTreeMap<String, String>,
+    /// Largest k0.
+    pub k0: usize,
+    /// Paper or sound.
+    pub mode: Mode,
+    /// Curves or surfaces.
+    pub kind: Kind,
+    /// β (curves) or ψ (surfaces): the size of the initial differences, as an expression.
+    pub beta: String,
+    /// The ε values of the depth table, comma separated.
+    pub eps: String,
+    /// Dark theme (else light).
+    pub dark: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        let mut s = Settings {
+            preset: None,
+            a0: Vec::new(),
+            a1: Vec::new(),
+            params: BTreeMap::new(),
+            k0: subdepth_core::request::DEFAULT_K0,
+            mode: Mode::Sound,
+            kind: Kind::Curve,
+            beta: "1/10".into(),
+            eps: "1e-3, 1e-5, 1e-7, 1e-9, 1e-11".into(),
+            dark: true,
+        };
+        s.load_preset(preset(DEFAULT_PRESET).expect("default preset exists"));
+        s
+    }
+}
+
+impl Settings {
+    /// Replaces the rules and parameters with those of `p` (defaults).
+    pub fn load_preset(&mut self, p: &Preset) {
+        self.preset = Some(p.name.to_string());
+        self.a0 = p.a0.iter().map(|s| s.to_string()).collect();
+        self.a1 = p.a1.iter().map(|s| s.to_string()).collect();
+        self.params = p
+            .params
+            .iter()
+            .map(|q| (q.name.to_string(), q.default.to_string()))
+            .collect();
+    }
+
+    /// The preset named in [`Settings::preset`], if its rules are still untouched.
+    pub fn active_preset(&self) -> Option<&'static Preset> {
+        let p = PRESETS
+            .iter()
+            .find(|p| Some(p.name) == self.preset.as_deref())?;
+        let same =
+            |a: &[&str], b: &[String]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y);
+        (same(p.a0, &self.a0) && same(p.a1, &self.a1)).then_some(p)
+    }
+
+    /// The scheme as the core's request spec: a preset with parameters if the rules are the
+    /// preset's, else the typed rules.
+    pub fn scheme_spec(&self) -> SchemeSpec {
+        let params = self
+            .params
+            .iter()
+            .map(|(k, v)| (k.clone(), ParamValue::Text(v.clone())))
+            .collect();
+        match self.active_preset() {
+            Some(p) => SchemeSpec {
+                scheme: Some(p.name.to_string()),
+                params,
+                ..Default::default()
+            },
+            None => SchemeSpec {
+                scheme: None,
+                params,
+                a0: Some(self.a0.clone()),
+                a1: Some(self.a1.clone()),
+                pad: false,
+            },
+        }
+    }
+
+    /// The constants request for the current settings.
+    pub fn constants_request(&self) -> ConstantsRequest {
+        ConstantsRequest {
+            scheme: self.scheme_spec(),
+            k0: Some(self.k0),
+            mode: Some(self.mode),
+        }
+    }
+
+    /// The permalink fragment (without `#`): `scheme=dlm3&mode=paper&K=5&…`.
+    pub fn to_fragment(&self) -> String {
+        let mut parts: Vec<(String, String)> = Vec::new();
+        match self.active_preset() {
+            Some(p) => parts.push(("scheme".into(), p.name.into())),
+            None => {
+                parts.push(("a0".into(), self.a0.join(";")));
+                parts.push(("a1".into(), self.a1.join(";")));
+            }
+        }
+        for (k, v) in &self.params {
+            parts.push((format!("p.{k}"), v.clone()));
+        }
+        parts.push(("mode".into(), self.mode.as_str().into()));
+        parts.push(("K".into(), self.k0.to_string()));
+        parts.push(("kind".into(), self.kind.as_str().into()));
+        parts.push(("beta".into(), self.beta.clone()));
+        parts.push(("eps".into(), self.eps.clone()));
+        parts.push((
+            "theme".into(),
+            if self.dark { "dark" } else { "light" }.into(),
+        ));
+        parts
+            .iter()
+            .map(|(k, v)| format!("{}={}", encode(k), encode(v)))
+            .collect::<Vec<_>>()
+            .join("&")
+    }
+
+    /// Reads a permalink fragment (with or without `#`). Unknown keys are ignored; what is
+    /// missing keeps its default. Returns the settings and the problems found, if any.
+    pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
+        let mut s = Settings::default();
+        let mut problems = Vec::new();
+        let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
+        let pairs: Vec<(String, String)> = fragment
+            .split('&')
+            .filter(|p| !p.is_empty())
+            .map(|p| {
+                let (k, v) = p.split_once('=').unwrap_or((p, ""));
+                (decode(k), decode(v))
+            })
+            .collect();
+        let get = |key: &str| pairs.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
+        if let Some(name) = get("scheme") {
+            match preset(&name) {
+                Ok(p) => s.load_preset(p),
+                Err(e) => problems.push(e.to_string()),
+            }
+        } else if let (Some(a0), Some(a1)) = (get("a0"), get("a1")) {
+            s.preset = None;
+            s.params.clear();
+            s.a0 = a0.split(';').map(|x| x.trim().to_string()).collect();
+            s.a1 = a1.split(';').map(|x| x.trim().to_string()).collect();
+        }
+        for (k, v) in &pairs {
+            if let Some(name) = k.strip_prefix("p.") {
+                s.params.insert(name.to_string(), v.clone());
+            }
+        }
+        if let Some(m) = get("mode") {
+            match m.parse() {
+                Ok(m) => s.mode = m,
+                Err(e) => problems.push(e),
+            }
+        }
+        if let Some(k) = get("K") {
+            match k.parse::<usize>() {
+                Ok(k) if (1..=PAGE_MAX_K0).contains(&k) => s.k0 = k,
+                _ => problems.push(format!("K must be 1..={PAGE_MAX_K0} (got '{k}')")),
+            }
+        }
+        match get("kind").as_deref() {
+            Some("surface") => s.kind = Kind::Surface,
+            Some("curve") | None => {}
+            Some(other) => problems.push(format!("unknown kind '{other}' (curve or surface)")),
+        }
+        if let Some(b) = get("beta") {
+            s.beta = b;
+        }
+        if let Some(e) = get("eps") {
+            s.eps = e;
+        }
+        if let Some(t) = get("theme") {
+            s.dark = t != "light";
+        }
+        (s, problems)
+    }
+}
+
+const KEEP: &str = "-._~/,;()*!:";
+
+/// Percent-encodes what a fragment value must not carry raw (`&`, `=`, `#`, `%`, `+`, space, …).
+pub fn encode(text: &str) -> String {
+    let mut out = String::new();
+    for b in text.bytes() {
+        if b.is_ascii_alphanumeric() || KEEP.as_bytes().contains(&b) {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}
+
+/// Undoes [`encode`] (malformed escapes are kept as they are; `+` stays `+`).
+pub fn decode(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%'
+            && i + 2 < bytes.len()
+            && let (Some(h), Some(l)) = (hex(bytes[i + 1]), hex(bytes[i + 2]))
+        {
+            let v = h * 16 + l;
+            out.push(v);
+            i += 3;
+            continue;
+        }
+        out.push(bytes[i]);
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+fn hex(b: u8) -> Option<u8> {
+    (b as char).to_digit(16).map(|d| d as u8)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fragment_round_trip() {
+        let mut s = Settings::default();
+        s.load_preset(preset("dlg4").unwrap());
+        s.params.insert("w".into(), "3/40".into());
+        s.mode = Mode::Paper;
+        s.k0 = 7;
+        s.kind = Kind::Surface;
+        s.eps = "1e-3, 2.4e-11".into();
+        s.dark = false;
+        let f = s.to_fragment();
+        assert!(f.starts_with("scheme=dlg4&p.w=3/40&mode=paper&K=7"), "{f}");
+        let (t, problems) = Settings::from_fragment(&format!("#{f}"));
+        assert!(problems.is_empty(), "{problems:?}");
+        assert_eq!(t, s);
+    }
+
+    #[test]
+    fn typed_rules_round_trip() {
+        let mut s = Settings::default();
+        s.a0 = vec!["3/4".into(), "1/4 + 0*x".into()];
+        s.a1 = vec!["1/4".into(), "3/4".into()];
+        s.params.insert("x".into(), "2^-3".into());
+        let f = s.to_fragment();
+        let (t, problems) = Settings::from_fragment(&f);
+        assert!(problems.is_empty());
+        assert_eq!(t.a0, s.a0);
+        assert_eq!(t.params, s.params);
+        assert_eq!(t.scheme_spec().a0.unwrap(), s.a0);
+    }
+
+    #[test]
+    fn bad_fragment_reports() {
+        let (s, problems) = Settings::from_fragment("scheme=nope&mode=x&K=99");
+        assert_eq!(problems.len(), 3, "{problems:?}");
+        assert_eq!(s.preset.as_deref(), Some(DEFAULT_PRESET));
+    }
+
+    #[test]
+    fn encode_decode() {
+        let t = "1/2 + w & x=#%^";
+        assert_eq!(decode(&encode(t)), t);
+        assert_eq!(decode("%zz"), "%zz");
+    }
+}

@@ -1,0 +1,408 @@
+//! Figures drawn with plotters: a small [`DrawingBackend`] that paints onto egui's
+//! [`egui::Painter`], and the same chart code run on plotters' SVG backend for the download.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind, FontTransform,
+    text_anchor::{HPos, VPos},
+};
+
+/// One line of a figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend text, which names the mode.
+    pub label: String,
+    /// Points `(x, y)`; non-finite or non-positive values (on log axes) are skipped.
+    pub points: Vec<(f64, f64)>,
+    /// Dashed (paper mode) or solid (sound mode).
+    pub dashed: bool,
+}
+
+/// What a figure shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    /// Title.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// Logarithmic x axis (ε), else linear.
+    pub log_x: bool,
+    /// Logarithmic y axis (constants), else linear.
+    pub log_y: bool,
+    /// The lines.
+    pub series: Vec<Series>,
+}
+
+/// Colours of a figure.
+#[derive(Clone, Copy, Debug)]
+pub struct Palette {
+    /// Background.
+    pub background: RGBColor,
+    /// Axes and text.
+    pub foreground: RGBColor,
+    /// Grid lines.
+    pub grid: RGBColor,
+}
+
+impl Palette {
+    /// For a dark or light theme.
+    pub fn new(dark: bool) -> Self {
+        if dark {
+            Palette {
+                background: RGBColor(27, 27, 27),
+                foreground: RGBColor(220, 220, 220),
+                grid: RGBColor(60, 60, 60),
+            }
+        } else {
+            Palette {
+                background: WHITE,
+                foreground: BLACK,
+                grid: RGBColor(225, 225, 225),
+            }
+        }
+    }
+}
+
+/// Line colours, distinguishable in both themes.
+const LINE_COLORS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn usable(f: &Figure, (x, y): (f64, f64)) -> bool {
+    x.is_finite() && y.is_finite() && (!f.log_x || x > 0.0) && (!f.log_y || y > 0.0)
+}
+
+fn range(values: impl Iterator<Item = f64>, log: bool) -> std::ops::Range<f64> {
+    let (mut lo, mut hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if !lo.is_finite() {
+        return if log { 0.1..10.0 } else { 0.0..1.0 };
+    }
+    if log {
+        if hi <= lo * 1.0001 {
+            lo /= 2.0;
+            hi *= 2.0;
+        }
+        lo / 1.3..hi * 1.3
+    } else {
+        if hi - lo < 1e-12 {
+            lo -= 1.0;
+            hi += 1.0;
+        }
+        let pad = (hi - lo) * 0.05;
+        lo - pad..hi + pad
+    }
+}
+
+/// Draws `fig` on any plotters drawing area.
+pub fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    pal: Palette,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&pal.background)?;
+    let pts = || {
+        fig.series
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .filter(|p| usable(fig, *p))
+    };
+    let xr = range(pts().map(|p| p.0), fig.log_x);
+    let yr = range(pts().map(|p| p.1), fig.log_y);
+    let text = |size: u32| ("sans-serif", size).into_font().color(&pal.foreground);
+    let mut b = ChartBuilder::on(root);
+    b.caption(&fig.title, text(15))
+        .margin(8)
+        .x_label_area_size(34)
+        .y_label_area_size(52);
+    // The four axis combinations have four coordinate types: one generic body serves them all.
+    macro_rules! body {
+        ($chart:expr) => {{
+            let mut chart = $chart;
+            chart
+                .configure_mesh()
+                .x_desc(fig.x_label.as_str())
+                .y_desc(fig.y_label.as_str())
+                .label_style(text(12))
+                .axis_style(pal.foreground)
+                .bold_line_style(pal.grid)
+                .light_line_style(pal.background)
+                .x_labels(6)
+                .y_labels(6)
+                .draw()?;
+            for (i, s) in fig.series.iter().enumerate() {
+                let color = LINE_COLORS[i % LINE_COLORS.len()];
+                let data: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|p| usable(fig, *p))
+                    .collect();
+                let style = ShapeStyle::from(color).stroke_width(2);
+                let anno = if s.dashed {
+                    chart.draw_series(DashedLineSeries::new(data.clone(), 6, 4, style))?
+                } else {
+                    chart.draw_series(LineSeries::new(data.clone(), style))?
+                };
+                anno.label(s.label.as_str()).legend(move |(x, y)| {
+                    PathElement::new(
+                        vec![(x, y), (x + 16, y)],
+                        ShapeStyle::from(color).stroke_width(2),
+                    )
+                });
+                chart.draw_series(data.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+            }
+            if !fig.series.is_empty() {
+                chart
+                    .configure_series_labels()
+                    .background_style(pal.background.mix(0.85))
+                    .border_style(pal.grid)
+                    .label_font(text(12))
+                    .position(SeriesLabelPosition::UpperRight)
+                    .draw()?;
+            }
+        }};
+    }
+    match (fig.log_x, fig.log_y) {
+        (false, false) => body!(b.build_cartesian_2d(xr, yr)?),
+        (true, false) => body!(b.build_cartesian_2d(xr.log_scale(), yr)?),
+        (false, true) => body!(b.build_cartesian_2d(xr, yr.log_scale())?),
+        (true, true) => body!(b.build_cartesian_2d(xr.log_scale(), yr.log_scale())?),
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// The figure as an SVG document of `size` pixels (light palette, for papers).
+pub fn to_svg(fig: &Figure, size: (u32, u32)) -> String {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
+        if let Err(e) = draw(&root, fig, Palette::new(false)) {
+            return format!("<!-- plot failed: {e} -->");
+        }
+    }
+    out
+}
+
+/// Paints `fig` into `rect` of `painter`.
+pub fn paint(painter: &egui::Painter, rect: egui::Rect, fig: &Figure, dark: bool) {
+    let backend = EguiBackend {
+        painter: painter.with_clip_rect(rect),
+        rect,
+    };
+    let root = backend.into_drawing_area();
+    // Drawing on a painter cannot fail; an error would only mean an empty plot.
+    let _ = draw(&root, fig, Palette::new(dark));
+}
+
+/// A plotters backend onto an egui painter: one plotters pixel is one egui point.
+pub struct EguiBackend {
+    painter: egui::Painter,
+    rect: egui::Rect,
+}
+
+/// The [`EguiBackend`] never fails.
+#[derive(Debug)]
+pub struct Never;
+
+impl std::fmt::Display for Never {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("never")
+    }
+}
+impl std::error::Error for Never {}
+
+fn color(c: BackendColor) -> egui::Color32 {
+    let (r, g, b) = c.rgb;
+    egui::Color32::from_rgba_unmultiplied(r, g, b, (c.alpha.clamp(0.0, 1.0) * 255.0) as u8)
+}
+
+impl EguiBackend {
+    fn pos(&self, (x, y): BackendCoord) -> egui::Pos2 {
+        self.rect.min + egui::vec2(x as f32, y as f32)
+    }
+    fn stroke<S: BackendStyle>(style: &S) -> egui::Stroke {
+        egui::Stroke::new(style.stroke_width().max(1) as f32, color(style.color()))
+    }
+}
+
+impl DrawingBackend for EguiBackend {
+    type ErrorType = Never;
+
+    fn get_size(&self) -> (u32, u32) {
+        (self.rect.width() as u32, self.rect.height() as u32)
+    }
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Never>> {
+        Ok(())
+    }
+    fn present(&mut self) -> Result<(), DrawingErrorKind<Never>> {
+        Ok(())
+    }
+    fn draw_pixel(
+        &mut self,
+        p: BackendCoord,
+        c: BackendColor,
+    ) -> Result<(), DrawingErrorKind<Never>> {
+        let r = egui::Rect::from_min_size(self.pos(p), egui::vec2(1.0, 1.0));
+        self.painter.rect_filled(r, 0.0, color(c));
+        Ok(())
+    }
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Never>> {
+        self.painter
+            .line_segment([self.pos(from), self.pos(to)], Self::stroke(style));
+        Ok(())
+    }
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        a: BackendCoord,
+        b: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<Never>> {
+        let r = egui::Rect::from_two_pos(self.pos(a), self.pos(b));
+        if fill {
+            self.painter.rect_filled(r, 0.0, color(style.color()));
+        } else {
+            self.painter
+                .rect_stroke(r, 0.0, Self::stroke(style), egui::StrokeKind::Inside);
+        }
+        Ok(())
+    }
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Never>> {
+        let pts: Vec<egui::Pos2> = path.into_iter().map(|p| self.pos(p)).collect();
+        self.painter
+            .add(egui::Shape::line(pts, Self::stroke(style)));
+        Ok(())
+    }
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        c: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<Never>> {
+        if fill {
+            self.painter
+                .circle_filled(self.pos(c), radius as f32, color(style.color()));
+        } else {
+            self.painter
+                .circle_stroke(self.pos(c), radius as f32, Self::stroke(style));
+        }
+        Ok(())
+    }
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Never>> {
+        let pts: Vec<egui::Pos2> = vert.into_iter().map(|p| self.pos(p)).collect();
+        self.painter.add(egui::Shape::convex_polygon(
+            pts,
+            color(style.color()),
+            egui::Stroke::NONE,
+        ));
+        Ok(())
+    }
+    fn draw_text<T: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &T,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<Never>> {
+        let font = egui::FontId::proportional(style.size() as f32);
+        let galley = self
+            .painter
+            .layout_no_wrap(text.to_string(), font, color(style.color()));
+        let size = galley.size();
+        let anchor = style.anchor();
+        let dx = match anchor.h_pos {
+            HPos::Left => 0.0,
+            HPos::Center => -size.x / 2.0,
+            HPos::Right => -size.x,
+        };
+        let dy = match anchor.v_pos {
+            VPos::Top => 0.0,
+            VPos::Center => -size.y / 2.0,
+            VPos::Bottom => -size.y,
+        };
+        let p = self.pos(pos);
+        let shape = match style.transform() {
+            FontTransform::Rotate270 => {
+                // Reading upwards: the text's width runs along −y.
+                egui::epaint::TextShape::new(p + egui::vec2(dy, -dx), galley, egui::Color32::WHITE)
+                    .with_angle(-std::f32::consts::FRAC_PI_2)
+            }
+            FontTransform::Rotate90 => {
+                egui::epaint::TextShape::new(p + egui::vec2(-dy, dx), galley, egui::Color32::WHITE)
+                    .with_angle(std::f32::consts::FRAC_PI_2)
+            }
+            _ => egui::epaint::TextShape::new(p + egui::vec2(dx, dy), galley, egui::Color32::WHITE),
+        };
+        self.painter.add(shape);
+        Ok(())
+    }
+    fn estimate_text_size<T: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &T,
+    ) -> Result<(u32, u32), DrawingErrorKind<Never>> {
+        let font = egui::FontId::proportional(style.size() as f32);
+        let s = self
+            .painter
+            .layout_no_wrap(text.to_string(), font, egui::Color32::WHITE)
+            .size();
+        Ok((s.x.ceil() as u32, s.y.ceil() as u32))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fig() -> Figure {
+        Figure {
+            title: "D_k0 against k0".into(),
+            x_label: "k0".into(),
+            y_label: "D_k0".into(),
+            log_x: false,
+            log_y: true,
+            series: vec![Series {
+                label: "D_k0 (sound)".into(),
+                points: vec![(1.0, 0.5), (2.0, 0.25), (3.0, 0.125)],
+                dashed: false,
+            }],
+        }
+    }
+
+    #[test]
+    fn svg_has_the_figure() {
+        let svg = to_svg(&fig(), (640, 400));
+        assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(200)]);
+        assert!(svg.contains("D_k0 (sound)"));
+        assert!(svg.contains("<polyline") || svg.contains("<path"));
+        let mut f = fig();
+        f.series.clear();
+        assert!(to_svg(&f, (320, 200)).starts_with("<svg"));
+    }
+}

@@ -1,0 +1,143 @@
+//! The browser side: eframe's `WebRunner` in a canvas, the permalink in the URL fragment, file
+//! downloads, and the functions behind `window.subdepth` (bound by `web/index.html`).
+
+use std::cell::{Cell, RefCell};
+
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+use crate::app::CalcApp;
+
+thread_local! {
+    static RUNNER: RefCell<Option<eframe::WebRunner>> = const { RefCell::new(None) };
+    static FRAMES: Cell<u32> = const { Cell::new(0) };
+}
+
+/// `window.subdepth.constants(requestJson)`: the JSON of `subdepth constants --json`, or
+/// `{"error": …}`.
+#[wasm_bindgen]
+pub fn constants(request: &str) -> String {
+    crate::api::constants_json(request)
+}
+
+/// `window.subdepth.depth(requestJson)`: the JSON of `subdepth depth --json`, or `{"error": …}`.
+#[wasm_bindgen]
+pub fn depth(request: &str) -> String {
+    crate::api::depth_json(request)
+}
+
+/// `window.subdepth.state()`: the tables the UI currently shows, as JSON.
+#[wasm_bindgen]
+pub fn state() -> String {
+    crate::api::state_json()
+}
+
+/// How many frames the app has drawn (the page's `ready` waits for the first).
+#[wasm_bindgen]
+pub fn frames() -> u32 {
+    FRAMES.with(Cell::get)
+}
+
+/// Whether the app has panicked, with the message.
+#[wasm_bindgen]
+pub fn panic_message() -> Option<String> {
+    RUNNER.with(|r| {
+        r.borrow()
+            .as_ref()
+            .and_then(|r| r.panic_summary().map(|s| s.message()))
+    })
+}
+
+/// Starts the app in `canvas`, with the state of the page's URL fragment.
+#[wasm_bindgen]
+pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+    eframe::WebLogger::init(log::LevelFilter::Warn).ok();
+    let runner = eframe::WebRunner::new();
+    let hash = location_hash();
+    runner
+        .start(
+            canvas,
+            eframe::WebOptions::default(),
+            Box::new(move |_cc| Ok(Box::new(WebApp::new(&hash)))),
+        )
+        .await?;
+    RUNNER.with(|r| *r.borrow_mut() = Some(runner));
+    Ok(())
+}
+
+fn location_hash() -> String {
+    web_sys::window()
+        .and_then(|w| w.location().hash().ok())
+        .unwrap_or_default()
+}
+
+/// The page's address without its fragment, followed by `fragment`.
+pub fn page_url(fragment: &str) -> String {
+    let base = web_sys::window()
+        .and_then(|w| w.location().href().ok())
+        .unwrap_or_default();
+    let base = base.split('#').next().unwrap_or_default();
+    format!("{base}{fragment}")
+}
+
+/// Offers `content` as a file download named `name`.
+pub fn download(name: &str, mime: &str, content: &str) {
+    let result = (|| -> Result<(), JsValue> {
+        let parts = js_sys::Array::of1(&JsValue::from_str(content));
+        let opts = web_sys::BlobPropertyBag::new();
+        opts.set_type(mime);
+        let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts)?;
+        let url = web_sys::Url::create_object_url_with_blob(&blob)?;
+        let document = web_sys::window()
+            .and_then(|w| w.document())
+            .ok_or("no document")?;
+        let a: web_sys::HtmlAnchorElement = document.create_element("a")?.dyn_into()?;
+        a.set_href(&url);
+        a.set_download(name);
+        a.click();
+        web_sys::Url::revoke_object_url(&url)?;
+        Ok(())
+    })();
+    if let Err(e) = result {
+        log::warn!("download failed: {e:?}");
+    }
+}
+
+/// The app with the browser's URL fragment kept in step with its state.
+struct WebApp {
+    app: CalcApp,
+    /// The fragment last written to (or read from) the address bar.
+    written: String,
+}
+
+impl WebApp {
+    fn new(hash: &str) -> Self {
+        let app = CalcApp::from_fragment(hash);
+        WebApp {
+            app,
+            written: hash.trim_start_matches('#').to_string(),
+        }
+    }
+}
+
+impl eframe::App for WebApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        // A permalink pasted into the address bar of the open page.
+        let hash = location_hash();
+        let hash = hash.trim_start_matches('#');
+        if hash != self.written && !hash.is_empty() {
+            self.app = CalcApp::from_fragment(hash);
+            self.written = hash.to_string();
+        }
+        self.app.ui(ui);
+        let fragment = self.app.fragment();
+        if fragment != self.written
+            && let Some(history) = web_sys::window().and_then(|w| w.history().ok())
+        {
+            let _ =
+                history.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{fragment}")));
+            self.written = fragment;
+        }
+        FRAMES.with(|f| f.set(f.get().saturating_add(1)));
+    }
+}

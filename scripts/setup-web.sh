@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs what the web build needs, only what is missing: the wasm32 target and
+# wasm-bindgen-cli at exactly the version crates/subdepth-web pins. Idempotent.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# The version pinned with `=` in crates/subdepth-web/Cargo.toml.
+WASM_BINDGEN_VERSION="$(sed -n 's/^wasm-bindgen = "=\([0-9.]*\)".*/\1/p' crates/subdepth-web/Cargo.toml)"
+if [ -z "$WASM_BINDGEN_VERSION" ]; then
+  echo "setup-web: cannot read the pinned wasm-bindgen version from crates/subdepth-web/Cargo.toml" >&2
+  exit 1
+fi
+
+if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+  echo "setup-web: adding the wasm32-unknown-unknown target"
+  rustup target add wasm32-unknown-unknown
+fi
+
+have="$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)"
+if [ "$have" != "$WASM_BINDGEN_VERSION" ]; then
+  echo "setup-web: installing wasm-bindgen-cli $WASM_BINDGEN_VERSION (found: ${have:-none})"
+  cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
+fi
