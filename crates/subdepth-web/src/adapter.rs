@@ -1,46 +1,202 @@
 //! The seam where the depth table (issue 3) and the refinement view (issue 4) plug in.
 //!
-//! The UI asks this module only; when `subdepth_core::depth` and `subdepth_core::refine` land,
-//! only this file changes. Until then each function says plainly that the feature is missing.
+//! The UI asks this module only, and reads the depth report through its JSON (the shape of
+//! `subdepth depth --json`), so it never depends on the core's report types. Until the core has
+//! the `depth` and `refine` modules, [`DepthTask::start`] and [`refine`] say plainly that the
+//! feature is missing.
 
-/// One row of a depth table: `k0`, its constant, and per ε the depth.
+use serde_json::Value;
+
+/// One cell of a depth table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DepthCell {
+    /// ε as given.
+    pub eps: String,
+    /// The theorem's `k` (paper: blocks of k0 steps; sound: steps), `None` where no depth exists.
+    pub k: Option<u64>,
+    /// Refinement steps, `None` where no depth exists.
+    pub steps: Option<u64>,
+}
+
+/// One row `k0` of a depth table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DepthRow {
     /// Number of convolutions.
     pub k0: usize,
-    /// The constant of that row, exact text.
+    /// The row's constant, exact.
     pub constant: String,
-    /// Per ε: (ε text, depth k in refinement steps, as text).
-    pub depths: Vec<(String, String)>,
+    /// The row's constant, decimal view.
+    pub constant_value: f64,
+    /// One cell per ε.
+    pub depths: Vec<DepthCell>,
 }
 
 /// A depth table as the UI shows it, with the JSON the core produced.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DepthView {
-    /// The mode of every number.
+    /// The mode of every number (`"sound"` or `"paper"`).
     pub mode: String,
+    /// What `k` counts, as the core says it.
+    pub k_counts: String,
+    /// γ, exact.
+    pub gamma: String,
+    /// β, exact.
+    pub beta: String,
     /// Rows, `k0 = 1..=K`.
     pub rows: Vec<DepthRow>,
     /// The core's report, as `window.subdepth.depth` returns it.
-    pub json: serde_json::Value,
+    pub json: Value,
+}
+
+fn exact_of(v: &Value) -> String {
+    v.get("exact")
+        .and_then(Value::as_str)
+        .map(str::to_string)
+        .or_else(|| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+impl DepthView {
+    /// Reads a depth report in the JSON shape of `subdepth depth --json`:
+    /// `{"mode", "gamma", "beta", "rows": [{"k0", "constant", "depths": [{"eps", "k", "steps"}]}]}`.
+    pub fn from_json(json: Value) -> Result<Self, String> {
+        let rows = json
+            .get("rows")
+            .and_then(Value::as_array)
+            .ok_or("depth report without rows")?
+            .iter()
+            .map(|r| {
+                let depths = r
+                    .get("depths")
+                    .and_then(Value::as_array)
+                    .map(|cells| {
+                        cells
+                            .iter()
+                            .map(|c| DepthCell {
+                                eps: c.get("eps").and_then(Value::as_str).unwrap_or("").into(),
+                                k: c.get("k").and_then(Value::as_u64),
+                                steps: c.get("steps").and_then(Value::as_u64),
+                            })
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let constant = r.get("constant").cloned().unwrap_or(Value::Null);
+                DepthRow {
+                    k0: r.get("k0").and_then(Value::as_u64).unwrap_or(0) as usize,
+                    constant: exact_of(&constant),
+                    constant_value: constant
+                        .get("value")
+                        .and_then(Value::as_f64)
+                        .unwrap_or(f64::NAN),
+                    depths,
+                }
+            })
+            .collect();
+        Ok(DepthView {
+            mode: json
+                .get("mode")
+                .and_then(Value::as_str)
+                .unwrap_or("?")
+                .into(),
+            k_counts: json
+                .get("k_counts")
+                .and_then(Value::as_str)
+                .unwrap_or("")
+                .into(),
+            gamma: exact_of(json.get("gamma").unwrap_or(&Value::Null)),
+            beta: exact_of(json.get("beta").unwrap_or(&Value::Null)),
+            rows,
+            json,
+        })
+    }
 }
 
 /// Whether this build has the depth computation.
 pub const HAS_DEPTH: bool = false;
 
-/// The depth table for a request in the JSON shape of issue 3's `DepthRequest`.
-pub fn depth(_request: &serde_json::Value) -> Result<DepthView, String> {
-    Err("the depth table is not in this build yet (subdepth-core has no depth module)".into())
+/// Whether this build has the refinement view.
+pub const HAS_REFINE: bool = false;
+
+/// A depth computation in progress (sliced like the constants walk).
+pub struct DepthTask {
+    _private: (),
+}
+
+impl DepthTask {
+    /// Validates a request in the JSON shape of `subdepth depth --json`'s input and prepares
+    /// the computation.
+    pub fn start(_request: &Value) -> Result<Self, String> {
+        Err("the depth table is not in this build yet (subdepth-core has no depth module)".into())
+    }
+
+    /// Advances by at most `budget` class nodes; `Some` when finished.
+    pub fn step(&mut self, _budget: u64) -> Option<Result<DepthView, String>> {
+        Some(Err("no depth module".into()))
+    }
+
+    /// Fraction done (0..1).
+    pub fn fraction(&self) -> f64 {
+        0.0
+    }
 }
 
 /// `window.subdepth.depth(requestJson)`.
 pub fn depth_json(request: &str) -> String {
-    let req: serde_json::Value = match serde_json::from_str(request) {
+    let req: Value = match serde_json::from_str(request) {
         Ok(v) => v,
         Err(e) => return crate::api::error_json(&format!("bad request: {e}")),
     };
-    match depth(&req) {
-        Ok(v) => v.json.to_string(),
-        Err(e) => crate::api::error_json(&e),
+    let mut task = match DepthTask::start(&req) {
+        Ok(t) => t,
+        Err(e) => return crate::api::error_json(&e),
+    };
+    loop {
+        if let Some(done) = task.step(1 << 16) {
+            return match done {
+                Ok(v) => v.json.to_string(),
+                Err(e) => crate::api::error_json(&e),
+            };
+        }
+    }
+}
+
+/// The refinement levels `0..=levels` of a polygon (`f64`), or why not.
+pub fn refine(
+    _spec: &subdepth_core::request::SchemeSpec,
+    _points: &[Vec<f64>],
+    _closed: bool,
+    _levels: usize,
+) -> Result<Vec<Vec<Vec<f64>>>, String> {
+    Err("the refinement view is not in this build yet (subdepth-core has no refine module)".into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_the_documented_shape() {
+        let json: Value = serde_json::from_str(
+            r#"{"mode": "paper", "k_counts": "blocks of k0 steps",
+                "gamma": {"exact": "1/4", "value": 0.25}, "beta": {"exact": "97/1000", "value": 0.097},
+                "rows": [{"k0": 1, "constant": {"exact": "1/2", "value": 0.5},
+                          "depths": [{"eps": "0.0008", "k": 6, "steps": 6}, {"eps": "1e-30", "k": null, "steps": null}]}]}"#,
+        )
+        .unwrap();
+        let v = DepthView::from_json(json).unwrap();
+        assert_eq!(v.mode, "paper");
+        assert_eq!(v.gamma, "1/4");
+        assert_eq!(v.rows[0].constant, "1/2");
+        assert_eq!(v.rows[0].depths[0].steps, Some(6));
+        assert_eq!(v.rows[0].depths[1].k, None);
+        assert!(DepthView::from_json(serde_json::json!({})).is_err());
+    }
+
+    #[test]
+    fn missing_features_are_errors_not_panics() {
+        let v: Value = serde_json::from_str(&depth_json(r#"{"scheme": "chaikin"}"#)).unwrap();
+        assert!(v["error"].is_string());
+        let v: Value = serde_json::from_str(&depth_json("nope")).unwrap();
+        assert!(v["error"].is_string());
     }
 }

@@ -54,7 +54,9 @@ pub struct ShownState {
     pub constants: Option<ConstantsReport>,
     /// The depth table (issue 3's `DepthReport` JSON), when available.
     pub depth: Option<serde_json::Value>,
-    /// The error shown instead of a table, if any.
+    /// The error shown instead of the depth table, if any.
+    pub depth_error: Option<String>,
+    /// The error shown instead of the constants table, if any.
     pub error: Option<String>,
 }
 

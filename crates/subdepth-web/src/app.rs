@@ -8,6 +8,7 @@ use subdepth_core::presets::PRESETS;
 use subdepth_core::request::{ConstantsReport, ConstantsRequest};
 use subdepth_core::scheme::Scheme;
 
+use crate::adapter::{DepthTask, DepthView};
 use crate::api::{ShownState, publish};
 use crate::compute::{Computation, FRAME_BUDGET};
 use crate::export;
@@ -79,6 +80,55 @@ impl Validation {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Notice(pub String);
 
+/// A depth table being computed, computed, or refused.
+pub enum DepthState {
+    /// Walking, in slices.
+    Running(Box<DepthTask>),
+    /// The table.
+    Done(Box<DepthView>),
+    /// Why there is no table (a bad ε or β, or a build without the depth module).
+    Failed(String),
+}
+
+impl DepthState {
+    fn start(req: &serde_json::Value) -> Self {
+        match DepthTask::start(req) {
+            Ok(t) => DepthState::Running(Box::new(t)),
+            Err(e) => DepthState::Failed(e),
+        }
+    }
+
+    /// Advances by about `budget` of wall time; true while running.
+    fn advance(&mut self, budget: web_time::Duration, chunk: &mut u64) -> bool {
+        let DepthState::Running(task) = self else {
+            return false;
+        };
+        let t0 = web_time::Instant::now();
+        loop {
+            let t = web_time::Instant::now();
+            if let Some(done) = task.step(*chunk) {
+                *self = match done {
+                    Ok(v) => DepthState::Done(Box::new(v)),
+                    Err(e) => DepthState::Failed(e),
+                };
+                return false;
+            }
+            crate::compute::adapt_chunk(chunk, t.elapsed());
+            if t0.elapsed() >= budget {
+                return true;
+            }
+        }
+    }
+
+    /// The table, once computed.
+    pub fn view(&self) -> Option<&DepthView> {
+        match self {
+            DepthState::Done(v) => Some(v),
+            _ => None,
+        }
+    }
+}
+
 /// The calculator.
 pub struct CalcApp {
     /// What the user set.
@@ -95,6 +145,19 @@ pub struct CalcApp {
     pub last_download: Option<(String, String)>,
     notice: Notice,
     theme_applied: Option<bool>,
+    /// The depth request of the table shown, and its state (the mode chosen).
+    depth_req: Option<serde_json::Value>,
+    depth: DepthState,
+    /// The same for the other mode, drawn dashed/solid beside it in the plot.
+    other_req: Option<serde_json::Value>,
+    other: DepthState,
+    chunk: u64,
+    /// Draw both modes in the depth plot.
+    pub both_modes: bool,
+    /// Index of the polygon point being dragged.
+    dragging: Option<usize>,
+    /// The subdivision view's centre and span, kept while dragging.
+    view_box: Option<[f64; 3]>,
 }
 
 impl Default for CalcApp {
@@ -117,6 +180,14 @@ impl CalcApp {
             last_download: None,
             notice: Notice::default(),
             theme_applied: None,
+            depth_req: None,
+            depth: DepthState::Failed(String::new()),
+            other_req: None,
+            other: DepthState::Failed(String::new()),
+            chunk: 256,
+            both_modes: true,
+            dragging: None,
+            view_box: None,
         }
     }
 
@@ -131,6 +202,11 @@ impl CalcApp {
     /// The report currently shown, if the computation is done.
     pub fn report(&self) -> Option<&ConstantsReport> {
         self.computation.report()
+    }
+
+    /// The depth table shown, if computed.
+    pub fn depth_view(&self) -> Option<&DepthView> {
+        self.depth.view()
     }
 
     /// The permalink fragment of the current settings.
@@ -151,10 +227,42 @@ impl CalcApp {
             self.request = Some(req);
             self.publish();
         }
-        let was_running = matches!(self.computation, Computation::Running { .. });
-        let running = self.computation.advance(FRAME_BUDGET);
-        if was_running && !running {
+        let mode = self.settings.mode;
+        let other_mode = match mode {
+            Mode::Sound => Mode::Paper,
+            Mode::Paper => Mode::Sound,
+        };
+        let dreq = self.settings.depth_request(mode);
+        if self.depth_req.as_ref() != Some(&dreq) {
+            self.depth = DepthState::start(&dreq);
+            self.depth_req = Some(dreq);
             self.publish();
+        }
+        let oreq = self
+            .both_modes
+            .then(|| self.settings.depth_request(other_mode));
+        if self.other_req != oreq {
+            self.other = match &oreq {
+                Some(r) => DepthState::start(r),
+                None => DepthState::Failed(String::new()),
+            };
+            self.other_req = oreq;
+        }
+        // The constants first, then the depth table, then the other mode, in one frame budget.
+        let t0 = web_time::Instant::now();
+        let was_running = matches!(self.computation, Computation::Running { .. })
+            || matches!(self.depth, DepthState::Running(_));
+        let mut running = self.computation.advance(FRAME_BUDGET);
+        if !running {
+            let left = FRAME_BUDGET.saturating_sub(t0.elapsed());
+            running = self.depth.advance(left, &mut self.chunk);
+        }
+        if was_running && !running && !matches!(self.computation, Computation::Running { .. }) {
+            self.publish();
+        }
+        if !running {
+            let left = FRAME_BUDGET.saturating_sub(t0.elapsed());
+            running = self.other.advance(left, &mut self.chunk);
         }
         running
     }
@@ -170,7 +278,11 @@ impl CalcApp {
             status,
             request: self.request.clone(),
             constants: self.report().cloned(),
-            depth: None,
+            depth: self.depth.view().map(|v| v.json.clone()),
+            depth_error: match &self.depth {
+                DepthState::Failed(e) => Some(e.clone()),
+                _ => None,
+            },
             error,
         });
     }
@@ -494,17 +606,231 @@ impl CalcApp {
     }
 
     fn depth_ui(&mut self, ui: &mut egui::Ui) {
-        if !crate::adapter::HAS_DEPTH {
-            ui.small("The depth table (rows k0, columns ε) arrives with the core's depth module.");
-        }
+        let view = match &self.depth {
+            DepthState::Failed(e) => {
+                if crate::adapter::HAS_DEPTH {
+                    ui.colored_label(ERROR, e);
+                } else {
+                    ui.small(e);
+                }
+                return;
+            }
+            DepthState::Running(t) => {
+                ui.add(
+                    egui::ProgressBar::new(t.fraction() as f32)
+                        .show_percentage()
+                        .text("computing the depth table …"),
+                );
+                return;
+            }
+            DepthState::Done(v) => v.as_ref().clone(),
+        };
+        let table = export::depth_table(&view);
+        ui.strong(&table.caption);
+        ui.small(format!(
+            "γ = {}, β = {}; {} mode: k counts {}. A cell reads k × k0 = steps in paper mode.",
+            view.gamma, view.beta, view.mode, view.k_counts
+        ));
+        egui::ScrollArea::horizontal()
+            .id_salt("depth-scroll")
+            .show(ui, |ui| {
+                egui::Grid::new("depth")
+                    .striped(true)
+                    .num_columns(table.header.len())
+                    .show(ui, |ui| {
+                        for h in &table.header {
+                            ui.strong(h);
+                        }
+                        ui.end_row();
+                        for r in &table.rows {
+                            for c in r {
+                                ui.label(c);
+                            }
+                            ui.end_row();
+                        }
+                    });
+            });
+        ui.horizontal_wrapped(|ui| {
+            let ctx = ui.ctx().clone();
+            if ui.button("Copy depth CSV").clicked() {
+                self.copy(&ctx, "depth CSV", export::to_csv(&table));
+            }
+            if ui.button("Copy depth LaTeX").clicked() {
+                self.copy(&ctx, "depth LaTeX", export::to_latex(&table));
+            }
+            if ui.button("Copy depth JSON").clicked() {
+                let json = serde_json::to_string_pretty(&view.json).unwrap_or_default();
+                self.copy(&ctx, "depth JSON", json);
+            }
+        });
     }
 
     fn subdivision_ui(&mut self, ui: &mut egui::Ui) {
-        ui.small("The refinement view arrives with the core's refine module.");
+        ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut self.settings.closed, "closed polygon");
+            let label = ui.label("levels:");
+            ui.add(
+                egui::DragValue::new(&mut self.settings.levels).range(0..=crate::model::MAX_LEVELS),
+            )
+            .labelled_by(label.id);
+            if ui.button("Add point").clicked() && self.settings.polygon.len() < 64 {
+                let last = *self.settings.polygon.last().unwrap_or(&[0.0, 0.0]);
+                let first = *self.settings.polygon.first().unwrap_or(&[1.0, 0.0]);
+                self.settings.polygon.push([
+                    round3((last[0] + first[0]) / 2.0 + 0.2),
+                    round3((last[1] + first[1]) / 2.0 - 0.2),
+                ]);
+            }
+            if self.settings.polygon.len() > 2 && ui.button("Remove point").clicked() {
+                self.settings.polygon.pop();
+            }
+            if ui.button("Reset polygon").clicked() {
+                self.settings.polygon = crate::model::default_polygon();
+            }
+        });
+        if self.settings.kind == Kind::Curve {
+            ui.checkbox(
+                &mut self.settings.beta_from_polygon,
+                "use this polygon's β for the depth table",
+            );
+        }
+        ui.small("Drag the points. The refined polygons are drawn level by level.");
+        let w = ui.available_width().clamp(200.0, 900.0);
+        let h = (w * 0.7).clamp(180.0, 480.0);
+        let (rect, resp) = ui.allocate_exact_size(egui::vec2(w, h), egui::Sense::click_and_drag());
+        let painter = ui.painter_at(rect);
+        let visuals = ui.visuals().clone();
+        painter.rect_filled(rect, 4.0, visuals.extreme_bg_color);
+        // The view: the polygon's bounding box, fixed while dragging so that the point follows.
+        let pts = &self.settings.polygon;
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in pts {
+            for d in 0..2 {
+                lo[d] = lo[d].min(p[d]);
+                hi[d] = hi[d].max(p[d]);
+            }
+        }
+        let view = match (self.dragging, self.view_box) {
+            (Some(_), Some(v)) => v,
+            _ => {
+                let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-6) * 1.3;
+                let v = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, span];
+                self.view_box = Some(v);
+                v
+            }
+        };
+        let scale = (rect.width().min(rect.height()) as f64) / view[2];
+        let to_screen = |p: [f64; 2]| {
+            rect.center()
+                + egui::vec2(
+                    ((p[0] - view[0]) * scale) as f32,
+                    (-(p[1] - view[1]) * scale) as f32,
+                )
+        };
+        let to_world = |q: egui::Pos2| {
+            let d = q - rect.center();
+            [view[0] + d.x as f64 / scale, view[1] - d.y as f64 / scale]
+        };
+        // Refinement levels, from the core.
+        let spec = self.settings.scheme_spec();
+        let pts_f: Vec<Vec<f64>> = pts.iter().map(|p| p.to_vec()).collect();
+        match crate::adapter::refine(&spec, &pts_f, self.settings.closed, self.settings.levels) {
+            Ok(levels) => {
+                let n = levels.len().max(1);
+                for (k, level) in levels.iter().enumerate().skip(1) {
+                    let t = k as f32 / n as f32;
+                    let color = egui::Color32::from_rgb(
+                        (60.0 + 180.0 * t) as u8,
+                        (120.0 + 60.0 * t) as u8,
+                        (230.0 - 150.0 * t) as u8,
+                    );
+                    let mut line: Vec<egui::Pos2> = level
+                        .iter()
+                        .filter(|p| p.len() >= 2)
+                        .map(|p| to_screen([p[0], p[1]]))
+                        .collect();
+                    if self.settings.closed
+                        && let Some(&f) = line.first()
+                    {
+                        line.push(f);
+                    }
+                    painter.add(egui::Shape::line(line, egui::Stroke::new(1.0 + t, color)));
+                }
+            }
+            Err(e) => {
+                painter.text(
+                    rect.left_top() + egui::vec2(8.0, 8.0),
+                    egui::Align2::LEFT_TOP,
+                    e,
+                    egui::FontId::proportional(12.0),
+                    visuals.weak_text_color(),
+                );
+            }
+        }
+        // The control polygon and its handles.
+        let fg = visuals.text_color();
+        let mut ctrl: Vec<egui::Pos2> = pts.iter().map(|p| to_screen(*p)).collect();
+        if self.settings.closed
+            && let Some(&f) = ctrl.first()
+        {
+            ctrl.push(f);
+        }
+        painter.add(egui::Shape::dashed_line(
+            &ctrl,
+            egui::Stroke::new(1.0, fg),
+            6.0,
+            4.0,
+        ));
+        for (i, p) in pts.iter().enumerate() {
+            let r = if self.dragging == Some(i) { 7.0 } else { 5.0 };
+            painter.circle_filled(to_screen(*p), r, egui::Color32::from_rgb(230, 120, 40));
+        }
+        if resp.drag_started()
+            && let Some(pos) = resp.interact_pointer_pos()
+        {
+            self.dragging = pts
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (i, to_screen(*p).distance(pos)))
+                .filter(|(_, d)| *d < 18.0)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(i, _)| i);
+        }
+        if resp.dragged()
+            && let (Some(i), Some(pos)) = (self.dragging, resp.interact_pointer_pos())
+        {
+            let w = to_world(pos);
+            self.settings.polygon[i] = [round3(w[0]), round3(w[1])];
+        }
+        if resp.drag_stopped() {
+            self.dragging = None;
+        }
     }
 
     /// The figure the plot section shows.
     pub fn figure(&self) -> Option<plot::Figure> {
+        if let Some(view) = self.depth.view() {
+            let mut series = depth_series(view);
+            if let Some(other) = self.other.view() {
+                series.extend(depth_series(other));
+            }
+            return Some(plot::Figure {
+                title: format!(
+                    "Depth against ε ({} mode{})",
+                    view.mode,
+                    if self.other.view().is_some() {
+                        " and the other, dashed = paper"
+                    } else {
+                        ""
+                    }
+                ),
+                x_label: "ε (log scale)".into(),
+                y_label: "refinement steps".into(),
+                log_x: true,
+                log_y: false,
+                series,
+            });
+        }
         let report = self.report()?;
         let mode = report.mode.as_str();
         let points: Vec<(f64, f64)> = match self.settings.kind {
@@ -546,11 +872,39 @@ impl CalcApp {
         let h = (w * 0.6).clamp(180.0, 420.0);
         let (rect, _) = ui.allocate_exact_size(egui::vec2(w, h), egui::Sense::hover());
         plot::paint(ui.painter(), rect, &fig, self.settings.dark);
+        if crate::adapter::HAS_DEPTH {
+            ui.checkbox(&mut self.both_modes, "also draw the other mode");
+        }
         if ui.button("Download SVG").clicked() {
             let svg = plot::to_svg(&fig, (800, 500));
             self.download("subdepth-plot.svg", "image/svg+xml", svg);
         }
     }
+}
+
+/// One line per k0 of a depth table: refinement steps against ε (the core's ε text read as a
+/// float only to place the point).
+fn depth_series(view: &DepthView) -> Vec<plot::Series> {
+    view.rows
+        .iter()
+        .map(|r| plot::Series {
+            label: format!("k0 = {} ({})", r.k0, view.mode),
+            points: r
+                .depths
+                .iter()
+                .filter_map(|c| {
+                    let eps = parse_value(&c.eps).ok().map(|v| to_f64(&v))?;
+                    Some((eps, c.steps? as f64))
+                })
+                .collect(),
+            dashed: view.mode == "paper",
+        })
+        .collect()
+}
+
+/// Rounds a dragged coordinate to 3 decimals, so that the permalink stays short and exact.
+fn round3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
 }
 
 /// A short exact decimal for a slider value (4 significant decimals).

@@ -9,6 +9,15 @@ use web_time::{Duration, Instant};
 /// Time spent computing per frame (the rest of a 16 ms frame is for drawing).
 pub const FRAME_BUDGET: Duration = Duration::from_millis(8);
 
+/// Keeps one `step` around a millisecond, so that a frame's budget is never overshot by much.
+pub fn adapt_chunk(chunk: &mut u64, took: Duration) {
+    if took < Duration::from_micros(500) {
+        *chunk = (*chunk * 2).min(1 << 20);
+    } else if took > Duration::from_millis(2) {
+        *chunk = (*chunk / 2).max(16);
+    }
+}
+
 /// A constants computation in progress or finished.
 pub enum Computation {
     /// Walking: the job, what it is for, and the node budget of one `step`.
@@ -68,13 +77,7 @@ impl Computation {
                 }
                 JobStatus::Running { fraction: f } => *fraction = f,
             }
-            // Keep one step around a millisecond so that the budget is never overshot by much.
-            let dt = t.elapsed();
-            if dt < Duration::from_micros(500) {
-                *chunk = (*chunk * 2).min(1 << 20);
-            } else if dt > Duration::from_millis(2) {
-                *chunk = (*chunk / 2).max(16);
-            }
+            adapt_chunk(chunk, t.elapsed());
             if t0.elapsed() >= budget {
                 return true;
             }

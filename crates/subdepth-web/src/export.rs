@@ -82,6 +82,42 @@ pub fn constants_table(report: &ConstantsReport, kind: Kind) -> Table {
     }
 }
 
+/// The depth table of `view`: rows k0, columns ε; paper-mode cells show `k × k0 = steps`.
+pub fn depth_table(view: &crate::adapter::DepthView) -> Table {
+    let mode = view.mode.as_str();
+    let eps: Vec<String> = view
+        .rows
+        .first()
+        .map(|r| r.depths.iter().map(|c| c.eps.clone()).collect())
+        .unwrap_or_default();
+    let mut header = vec!["k0".to_string(), format!("constant ({mode})")];
+    header.extend(eps.iter().map(|e| format!("ε = {e}")));
+    let mut latex_header = vec!["$k_0$".to_string(), format!("constant ({mode})")];
+    latex_header.extend(eps.iter().map(|e| format!("$\\varepsilon = {e}$")));
+    let rows = view
+        .rows
+        .iter()
+        .map(|r| {
+            let mut row = vec![r.k0.to_string(), r.constant.clone()];
+            row.extend(r.depths.iter().map(|c| match (c.k, c.steps) {
+                (Some(k), Some(steps)) if mode == "paper" => format!("{k} × {} = {steps}", r.k0),
+                (_, Some(steps)) => steps.to_string(),
+                _ => "—".to_string(),
+            }));
+            row
+        })
+        .collect();
+    Table {
+        caption: format!(
+            "Subdivision depth (refinement steps), {mode} mode, γ = {}, β = {}",
+            view.gamma, view.beta
+        ),
+        header,
+        latex_header,
+        rows,
+    }
+}
+
 fn csv_cell(s: &str) -> String {
     if s.contains([',', '"', '\n']) {
         format!("\"{}\"", s.replace('"', "\"\""))

@@ -15,6 +15,9 @@ pub const DEFAULT_PRESET: &str = "chaikin";
 /// each step of K doubles the time. The core accepts up to [`MAX_K0`].
 pub const PAGE_MAX_K0: usize = MAX_K0;
 
+/// The most refinement levels the subdivision view draws.
+pub const MAX_LEVELS: usize = 8;
+
 /// Curves (`D_k0`) or surfaces (`F_k0`, `G_k0`, their constant).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Kind {
@@ -58,6 +61,19 @@ pub struct Settings {
     pub eps: String,
     /// Dark theme (else light).
     pub dark: bool,
+    /// Take β from the control polygon (curves) instead of the β field.
+    pub beta_from_polygon: bool,
+    /// The control polygon of the subdivision view, `(x, y)` points.
+    pub polygon: Vec<[f64; 2]>,
+    /// Whether the polygon is closed.
+    pub closed: bool,
+    /// Levels of refinement shown.
+    pub levels: usize,
+}
+
+/// The control polygon shown first: a pentagon.
+pub fn default_polygon() -> Vec<[f64; 2]> {
+    vec![[0.0, 0.0], [1.0, 0.0], [1.3, 0.8], [0.5, 1.3], [-0.2, 0.8]]
 }
 
 impl Default for Settings {
@@ -73,6 +89,10 @@ impl Default for Settings {
             beta: "1/10".into(),
             eps: "1e-3, 1e-5, 1e-7, 1e-9, 1e-11".into(),
             dark: true,
+            beta_from_polygon: false,
+            polygon: default_polygon(),
+            closed: true,
+            levels: 4,
         };
         s.load_preset(preset(DEFAULT_PRESET).expect("default preset exists"));
         s
@@ -135,6 +155,39 @@ impl Settings {
         }
     }
 
+    /// The ε values as typed, one text per value.
+    pub fn eps_list(&self) -> Vec<String> {
+        subdepth_core::expr::split_list(&self.eps)
+            .into_iter()
+            .map(|e| e.trim().to_string())
+            .filter(|e| !e.is_empty())
+            .collect()
+    }
+
+    /// The depth request (the JSON input of `subdepth depth --json`) for `mode`.
+    pub fn depth_request(&self, mode: Mode) -> serde_json::Value {
+        let mut v = serde_json::to_value(self.scheme_spec()).unwrap_or_default();
+        if let Some(o) = v.as_object_mut() {
+            o.retain(|_, x| !x.is_null());
+            o.insert("k0".into(), self.k0.into());
+            o.insert("mode".into(), mode.as_str().into());
+            o.insert("surface".into(), (self.kind == Kind::Surface).into());
+            o.insert("eps".into(), self.eps_list().into());
+            if self.beta_from_polygon && self.kind == Kind::Curve {
+                let pts: Vec<Vec<String>> = self
+                    .polygon
+                    .iter()
+                    .map(|p| p.iter().map(|x| format!("{x}")).collect())
+                    .collect();
+                o.insert("polygon".into(), serde_json::json!(pts));
+                o.insert("closed".into(), self.closed.into());
+            } else {
+                o.insert("beta".into(), self.beta.trim().into());
+            }
+        }
+        v
+    }
+
     /// The permalink fragment (without `#`): `scheme=dlm3&mode=paper&K=5&…`.
     pub fn to_fragment(&self) -> String {
         let mut parts: Vec<(String, String)> = Vec::new();
@@ -153,6 +206,19 @@ impl Settings {
         parts.push(("kind".into(), self.kind.as_str().into()));
         parts.push(("beta".into(), self.beta.clone()));
         parts.push(("eps".into(), self.eps.clone()));
+        if self.beta_from_polygon {
+            parts.push(("betafrom".into(), "polygon".into()));
+        }
+        parts.push((
+            "poly".into(),
+            self.polygon
+                .iter()
+                .map(|p| format!("{},{}", p[0], p[1]))
+                .collect::<Vec<_>>()
+                .join(";"),
+        ));
+        parts.push(("closed".into(), if self.closed { "1" } else { "0" }.into()));
+        parts.push(("levels".into(), self.levels.to_string()));
         parts.push((
             "theme".into(),
             if self.dark { "dark" } else { "light" }.into(),
@@ -218,6 +284,30 @@ impl Settings {
         if let Some(e) = get("eps") {
             s.eps = e;
         }
+        s.beta_from_polygon = get("betafrom").as_deref() == Some("polygon");
+        if let Some(p) = get("poly") {
+            let pts: Option<Vec<[f64; 2]>> = p
+                .split(';')
+                .map(|xy| {
+                    let (x, y) = xy.split_once(',')?;
+                    let (x, y) = (x.trim().parse().ok()?, y.trim().parse().ok()?);
+                    (f64::is_finite(x) && f64::is_finite(y)).then_some([x, y])
+                })
+                .collect();
+            match pts {
+                Some(pts) if pts.len() >= 2 && pts.len() <= 64 => s.polygon = pts,
+                _ => problems.push(format!("poly must be 2 to 64 points x,y;x,y;… (got '{p}')")),
+            }
+        }
+        if let Some(c) = get("closed") {
+            s.closed = c != "0";
+        }
+        if let Some(l) = get("levels") {
+            match l.parse::<usize>() {
+                Ok(l) if l <= MAX_LEVELS => s.levels = l,
+                _ => problems.push(format!("levels must be 0..={MAX_LEVELS} (got '{l}')")),
+            }
+        }
         if let Some(t) = get("theme") {
             s.dark = t != "light";
         }
@@ -279,6 +369,10 @@ mod tests {
         s.kind = Kind::Surface;
         s.eps = "1e-3, 2.4e-11".into();
         s.dark = false;
+        s.beta_from_polygon = true;
+        s.polygon = vec![[0.0, 0.5], [1.25, -3.0]];
+        s.closed = false;
+        s.levels = 6;
         let f = s.to_fragment();
         assert!(f.starts_with("scheme=dlg4&p.w=3/40&mode=paper&K=7"), "{f}");
         let (t, problems) = Settings::from_fragment(&format!("#{f}"));
@@ -298,6 +392,23 @@ mod tests {
         assert_eq!(t.a0, s.a0);
         assert_eq!(t.params, s.params);
         assert_eq!(t.scheme_spec().a0.unwrap(), s.a0);
+    }
+
+    #[test]
+    fn depth_request_shape() {
+        let mut s = Settings::default();
+        s.eps = "1e-3, 2^-20".into();
+        let v = s.depth_request(Mode::Paper);
+        assert_eq!(v["scheme"], "chaikin");
+        assert_eq!(v["mode"], "paper");
+        assert_eq!(v["eps"], serde_json::json!(["1e-3", "2^-20"]));
+        assert_eq!(v["beta"], "1/10");
+        assert!(v.get("a0").is_none());
+        s.beta_from_polygon = true;
+        let v = s.depth_request(Mode::Sound);
+        assert_eq!(v["polygon"][1], serde_json::json!(["1", "0"]));
+        assert_eq!(v["closed"], true);
+        assert!(v.get("beta").is_none());
     }
 
     #[test]
