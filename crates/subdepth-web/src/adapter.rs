@@ -44,8 +44,35 @@ pub struct DepthView {
     pub beta: String,
     /// Rows, `k0 = 1..=K`.
     pub rows: Vec<DepthRow>,
-    /// The core's report, as `window.subdepth.depth` returns it.
+    /// The core's report as a JSON value (for `state()`).
     pub json: Value,
+    /// The core's report serialised in its own field order, as `window.subdepth.depth`
+    /// returns it.
+    pub text: String,
+}
+
+/// One level of a refinement, measured by the core.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LevelRow {
+    /// The level `k`.
+    pub level: usize,
+    /// Number of points.
+    pub points: usize,
+    /// `‖Δf^k‖∞`.
+    pub diff_norm: f64,
+    /// The measured `‖F^{k+1} − F^k‖∞` (none at the deepest level).
+    pub step_norm: Option<f64>,
+    /// Theorem 1's bound `γ ‖Δf^k‖∞`.
+    pub step_bound: f64,
+}
+
+/// A refinement as the subdivision view draws it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RefineView {
+    /// The points of levels `0..=L`.
+    pub levels: Vec<Vec<Vec<f64>>>,
+    /// Their measurements.
+    pub rows: Vec<LevelRow>,
 }
 
 fn exact_of(v: &Value) -> String {
@@ -59,7 +86,7 @@ fn exact_of(v: &Value) -> String {
 impl DepthView {
     /// Reads a depth report in the JSON shape of `subdepth depth --json`:
     /// `{"mode", "gamma", "beta", "rows": [{"k0", "constant", "depths": [{"eps", "k", "steps"}]}]}`.
-    pub fn from_json(json: Value) -> Result<Self, String> {
+    pub fn from_json(json: Value, text: String) -> Result<Self, String> {
         let rows = json
             .get("rows")
             .and_then(Value::as_array)
@@ -107,6 +134,7 @@ impl DepthView {
             beta: exact_of(json.get("beta").unwrap_or(&Value::Null)),
             rows,
             json,
+            text,
         })
     }
 }
@@ -153,20 +181,20 @@ pub fn depth_json(request: &str) -> String {
     loop {
         if let Some(done) = task.step(1 << 16) {
             return match done {
-                Ok(v) => v.json.to_string(),
+                Ok(v) => v.text,
                 Err(e) => crate::api::error_json(&e),
             };
         }
     }
 }
 
-/// The refinement levels `0..=levels` of a polygon (`f64`), or why not.
+/// The refinement levels `0..=levels` of a polygon (`f64`) with their measurements, or why not.
 pub fn refine(
     _spec: &subdepth_core::request::SchemeSpec,
     _points: &[Vec<f64>],
     _closed: bool,
     _levels: usize,
-) -> Result<Vec<Vec<Vec<f64>>>, String> {
+) -> Result<RefineView, String> {
     Err("the refinement view is not in this build yet (subdepth-core has no refine module)".into())
 }
 
@@ -183,13 +211,13 @@ mod tests {
                           "depths": [{"eps": "0.0008", "k": 6, "steps": 6}, {"eps": "1e-30", "k": null, "steps": null}]}]}"#,
         )
         .unwrap();
-        let v = DepthView::from_json(json).unwrap();
+        let v = DepthView::from_json(json, String::new()).unwrap();
         assert_eq!(v.mode, "paper");
         assert_eq!(v.gamma, "1/4");
         assert_eq!(v.rows[0].constant, "1/2");
         assert_eq!(v.rows[0].depths[0].steps, Some(6));
         assert_eq!(v.rows[0].depths[1].k, None);
-        assert!(DepthView::from_json(serde_json::json!({})).is_err());
+        assert!(DepthView::from_json(serde_json::json!({}), String::new()).is_err());
     }
 
     #[test]

@@ -158,6 +158,17 @@ pub struct CalcApp {
     dragging: Option<usize>,
     /// The subdivision view's centre and span, kept while dragging.
     view_box: Option<[f64; 3]>,
+    /// The last refinement and what it was for.
+    #[allow(clippy::type_complexity)]
+    refined: Option<(
+        (
+            subdepth_core::request::SchemeSpec,
+            Vec<Vec<f64>>,
+            bool,
+            usize,
+        ),
+        Result<crate::adapter::RefineView, String>,
+    )>,
 }
 
 impl Default for CalcApp {
@@ -188,6 +199,7 @@ impl CalcApp {
             both_modes: true,
             dragging: None,
             view_box: None,
+            refined: None,
         }
     }
 
@@ -734,8 +746,25 @@ impl CalcApp {
         // Refinement levels, from the core.
         let spec = self.settings.scheme_spec();
         let pts_f: Vec<Vec<f64>> = pts.iter().map(|p| p.to_vec()).collect();
-        match crate::adapter::refine(&spec, &pts_f, self.settings.closed, self.settings.levels) {
-            Ok(levels) => {
+        let key = (
+            spec.clone(),
+            pts_f.clone(),
+            self.settings.closed,
+            self.settings.levels,
+        );
+        if self.refined.as_ref().map(|r| &r.0) != Some(&key) {
+            let r =
+                crate::adapter::refine(&spec, &pts_f, self.settings.closed, self.settings.levels);
+            self.refined = Some((key, r));
+        }
+        let refined = self
+            .refined
+            .as_ref()
+            .map(|r| r.1.clone())
+            .expect("just set");
+        match &refined {
+            Ok(view) => {
+                let levels = &view.levels;
                 let n = levels.len().max(1);
                 for (k, level) in levels.iter().enumerate().skip(1) {
                     let t = k as f32 / n as f32;
@@ -804,6 +833,58 @@ impl CalcApp {
         }
         if resp.drag_stopped() {
             self.dragging = None;
+        }
+        if let Ok(view) = &refined {
+            self.measurements_ui(ui, view);
+        }
+    }
+
+    /// The core's per-level measurements beside Theorem 1's bound, with the depth marked.
+    fn measurements_ui(&self, ui: &mut egui::Ui, view: &crate::adapter::RefineView) {
+        // The depth of the first ε: the fewest refinement steps over the rows of the table.
+        let mark = self.depth.view().and_then(|d| {
+            let eps = d.rows.first()?.depths.first()?.eps.clone();
+            let (steps, k0) = d
+                .rows
+                .iter()
+                .filter_map(|r| Some((r.depths.first()?.steps?, r.k0)))
+                .min()?;
+            Some((steps as usize, k0, eps, d.mode.clone()))
+        });
+        ui.strong("Measured ‖F^{k+1} − F^k‖∞ against Theorem 1's bound γ‖Δf^k‖∞");
+        egui::ScrollArea::horizontal()
+            .id_salt("measure-scroll")
+            .show(ui, |ui| {
+                egui::Grid::new("measure").striped(true).show(ui, |ui| {
+                    for h in ["k", "points", "‖Δf^k‖∞", "‖F^{k+1} − F^k‖∞", "γ‖Δf^k‖∞", ""]
+                    {
+                        ui.strong(h);
+                    }
+                    ui.end_row();
+                    for r in &view.rows {
+                        ui.label(r.level.to_string());
+                        ui.label(r.points.to_string());
+                        ui.label(export::decimal(r.diff_norm));
+                        ui.label(r.step_norm.map(export::decimal).unwrap_or_default());
+                        ui.label(export::decimal(r.step_bound));
+                        match &mark {
+                            Some((steps, k0, eps, mode)) if *steps == r.level => {
+                                ui.label(format!("← depth for ε = {eps} ({mode}, k0 = {k0})"));
+                            }
+                            _ => {
+                                ui.label("");
+                            }
+                        }
+                        ui.end_row();
+                    }
+                });
+            });
+        if let Some((steps, _, eps, _)) = &mark
+            && *steps >= view.rows.len()
+        {
+            ui.small(format!(
+                "The depth for ε = {eps} is {steps} steps, deeper than the levels drawn."
+            ));
         }
     }
 
