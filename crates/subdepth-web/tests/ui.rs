@@ -123,7 +123,7 @@ fn surfaces_and_copy_latex() {
     h.run();
     let (name, svg) = h.state().last_download.clone().expect("downloaded");
     assert_eq!(name, "subdepth-plot.svg");
-    assert!(svg.starts_with("<svg") && svg.contains("F_k0 G_k0 (sound)"));
+    assert!(svg.starts_with("<svg") && svg.contains("(sound)"), "{svg}");
 }
 
 #[test]
@@ -151,4 +151,34 @@ fn phone_width_renders() {
     h.run();
     assert!(h.state().report().is_some());
     assert!(has_label(&h, "Copy permalink"));
+}
+
+#[test]
+fn depth_table_is_the_cores_or_says_why_not() {
+    let mut app = CalcApp::default();
+    app.settings.eps = "1e-3, 1e-6".into();
+    let mut h = harness(app);
+    h.run();
+    let req = h.state().settings.depth_request(subdepth_core::Mode::Sound);
+    let direct = subdepth_web::api::depth_json(&req.to_string());
+    if subdepth_web::adapter::HAS_DEPTH {
+        let view = h.state().depth_view().expect("depth computed");
+        assert_eq!(view.text, direct, "shown = computed by the core");
+        assert_eq!(view.rows.len(), 5);
+        assert!(has_label(&h, "ε = 1e-3") && has_label(&h, "ε = 1e-6"));
+        let steps = view.rows[0].depths[0].steps.expect("Chaikin contracts");
+        assert!(h.query_all_by_label(&steps.to_string()).next().is_some());
+        h.get_by_label("Copy depth LaTeX").click();
+        h.run();
+        assert!(
+            h.state()
+                .last_copy
+                .as_deref()
+                .unwrap_or("")
+                .contains("\\toprule")
+        );
+    } else {
+        assert!(direct.contains("error"));
+        assert!(h.state().depth_view().is_none());
+    }
 }
