@@ -382,9 +382,11 @@ mod tests {
 
     #[test]
     fn typed_rules_round_trip() {
-        let mut s = Settings::default();
-        s.a0 = vec!["3/4".into(), "1/4 + 0*x".into()];
-        s.a1 = vec!["1/4".into(), "3/4".into()];
+        let mut s = Settings {
+            a0: vec!["3/4".into(), "1/4 + 0*x".into()],
+            a1: vec!["1/4".into(), "3/4".into()],
+            ..Default::default()
+        };
         s.params.insert("x".into(), "2^-3".into());
         let f = s.to_fragment();
         let (t, problems) = Settings::from_fragment(&f);
@@ -396,8 +398,10 @@ mod tests {
 
     #[test]
     fn depth_request_shape() {
-        let mut s = Settings::default();
-        s.eps = "1e-3, 2^-20".into();
+        let mut s = Settings {
+            eps: "1e-3, 2^-20".into(),
+            ..Default::default()
+        };
         let v = s.depth_request(Mode::Paper);
         assert_eq!(v["scheme"], "chaikin");
         assert_eq!(v["mode"], "paper");

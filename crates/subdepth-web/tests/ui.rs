@@ -1,4 +1,4 @@
-//! The calculator's UI driven like a user would, natively, with egui_kittest: widgets are
+//! The calculator's UI driven like a user would, natively, with `egui_kittest`: widgets are
 //! found by their accessible labels.
 
 use egui::{Key, Modifiers};
