@@ -37,6 +37,17 @@ pub struct LevelNorms {
     pub shared: Option<(BigRational, u64)>,
 }
 
+/// Which arithmetic a [`NormsJob`] walked in (every result is exact whichever it was).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// Exact `i128` integers over the common denominator (an a-priori bound proved no overflow).
+    Int128,
+    /// `f64` with a rigorous error bound, then exact re-computation of the candidate classes.
+    FloatThenExact,
+    /// As `FloatThenExact`, but too many classes tied: an exact big-integer walk followed.
+    BigInt,
+}
+
 /// Where a [`NormsJob`] is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum JobStatus {
@@ -308,9 +319,10 @@ struct Candidates {
     list: Vec<(u64, f64)>,
     pruned_len: usize,
     overflow: bool,
+    err: f64,
 }
 
-const MAX_CANDIDATES: usize = 4096;
+const MAX_CANDIDATES: usize = 1024;
 
 impl Candidates {
     fn offer(&mut self, path: u64, v: f64, err: f64) {
@@ -320,6 +332,7 @@ impl Candidates {
         if v > self.best {
             self.best = v;
         }
+        self.err = err;
         if v >= self.best - 2.0 * err {
             self.list.push((path, v));
             if self.list.len() > 2 * self.pruned_len + 64 {
@@ -332,6 +345,17 @@ impl Candidates {
                 }
             }
         }
+    }
+
+    /// Drops what the final best excludes; true if too many candidates remain.
+    fn finish(&mut self) -> bool {
+        let cut = self.best - 2.0 * self.err;
+        self.list.retain(|(_, x)| *x >= cut);
+        if self.list.len() > MAX_CANDIDATES {
+            self.overflow = true;
+            self.list.clear();
+        }
+        self.overflow
     }
 }
 
@@ -413,6 +437,7 @@ pub struct NormsJob {
     result: Option<Vec<LevelNorms>>,
     total: u64,
     visited_before: u64,
+    backend: Backend,
 }
 
 impl NormsJob {
@@ -437,6 +462,11 @@ impl NormsJob {
             && ints
                 .iter()
                 .all(|m| m.coeffs.iter().all(|c| c.abs() < limit));
+        let backend = if fits || k_max == 0 {
+            Backend::Int128
+        } else {
+            Backend::FloatThenExact
+        };
         let stage = if fits || k_max == 0 {
             let m: Vec<Vec<i128>> = ints
                 .iter()
@@ -469,7 +499,13 @@ impl NormsJob {
             result: None,
             total,
             visited_before: 0,
+            backend,
         }
+    }
+
+    /// The arithmetic the walk uses (so far: a tie-heavy float pass switches to big integers).
+    pub fn backend(&self) -> Backend {
+        self.backend
     }
 
     /// Advances by at most `budget` class nodes (each costs `O(|d|²)`).
@@ -606,15 +642,19 @@ impl NormsJob {
     /// After the `f64` pass: exact norms of the candidate classes; levels with too many
     /// candidates go to an exact big-integer walk.
     fn verify_candidates(&mut self) {
-        let Stage::Float(_, cands) = std::mem::replace(&mut self.stage, Stage::Finished) else {
+        let Stage::Float(_, mut cands) = std::mem::replace(&mut self.stage, Stage::Finished) else {
             unreachable!()
         };
         let paired = self.masks.len() >= 2;
         let mut levels = Vec::with_capacity(self.k_max);
         let mut need_big = 0usize;
-        for (i, per) in cands.iter().enumerate() {
+        for (i, per) in cands.iter_mut().enumerate() {
             let k = i + 1;
-            if per.iter().any(|c| c.overflow) {
+            let mut overflow = false;
+            for c in per.iter_mut() {
+                overflow |= c.finish();
+            }
+            if overflow {
                 need_big = k;
                 levels.push(None);
                 continue;
@@ -660,6 +700,7 @@ impl NormsJob {
         } else {
             let m: Vec<Vec<BigInt>> = self.ints.iter().map(|m| m.coeffs.clone()).collect();
             let partial: Vec<LevelNorms> = levels.into_iter().flatten().collect();
+            self.backend = Backend::BigInt;
             self.stage = Stage::Big(
                 Walk::new(m, need_big),
                 empty_best(self.masks.len(), need_big),

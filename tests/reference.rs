@@ -1,0 +1,166 @@
+//! The fast residue-class walk against the slow reference (full k-fold mask by polynomial
+//! products, then residue sums), on random masks, in every backend (exact i128, f64 with exact
+//! verification, big integers) and for one, two and three masks walked together.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use proptest::prelude::*;
+use subdepth_core::Scheme;
+use subdepth_core::constants::{ConstantsJob, Mode, Which};
+use subdepth_core::convolution::{Backend, JobStatus, NormsJob, class_coefficients};
+use subdepth_core::difference::{eq4_mask, eq7_d_mask, eq7_f_mask};
+use subdepth_tests::{
+    class_sums_levels, k_fold_mask, shared_reference_levels, sup_reference_levels,
+};
+
+fn rational(max_den: i64) -> impl Strategy<Value = BigRational> {
+    (-(max_den * 2)..=(max_den * 2), 1..=max_den)
+        .prop_map(|(n, d)| BigRational::new(BigInt::from(n), BigInt::from(d)))
+}
+
+fn mask(
+    len: std::ops::RangeInclusive<usize>,
+    max_den: i64,
+) -> impl Strategy<Value = Vec<BigRational>> {
+    proptest::collection::vec(rational(max_den), len)
+}
+
+/// A random scheme: random rules with the last entry fixing the sum to 1 (eq. 2).
+fn scheme(max_t: usize, max_den: i64) -> impl Strategy<Value = Scheme> {
+    (1..=max_t).prop_flat_map(move |t| {
+        (mask(t..=t, max_den), mask(t..=t, max_den)).prop_map(|(mut a0, mut a1)| {
+            for r in [&mut a0, &mut a1] {
+                let s: BigRational = r.iter().sum();
+                r.push(BigRational::from_integer(1.into()) - s);
+            }
+            Scheme::new(a0, a1, false).unwrap()
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    #[test]
+    fn one_mask_matches_reference(d in mask(1..=8, 16), k in 1usize..=6) {
+        let levels = NormsJob::new(std::slice::from_ref(&d), k).run();
+        let sums = class_sums_levels(&d, k);
+        for (l, s) in levels.iter().zip(&sums) {
+            prop_assert_eq!(&l.sup[0], s.iter().max().unwrap());
+            // The reported residue attains the sup.
+            prop_assert_eq!(&s[l.argmax[0] as usize], &l.sup[0]);
+        }
+    }
+
+    /// Large denominators and k push the bound past i128: the f64 pass with exact
+    /// verification must still give the exact answer.
+    #[test]
+    fn float_backend_matches_reference(d in mask(2..=6, 30_000)) {
+        let k = 8;
+        let job = NormsJob::new(std::slice::from_ref(&d), k);
+        prop_assume!(job.backend() != Backend::Int128);
+        let levels = job.run();
+        let reference = sup_reference_levels(&d, k);
+        for (l, r) in levels.iter().zip(&reference) {
+            prop_assert_eq!(&l.sup[0], r);
+        }
+    }
+
+    #[test]
+    fn paired_masks_match_reference(
+        (f, d) in (2usize..=7).prop_flat_map(|n| (mask(n..=n, 12), mask(n..=n, 12))),
+        k in 1usize..=5,
+    ) {
+        let levels = NormsJob::new(&[f.clone(), d.clone()], k).run();
+        let (rf, rd) = (sup_reference_levels(&f, k), sup_reference_levels(&d, k));
+        let rs = shared_reference_levels(&f, &d, k);
+        for l in &levels {
+            prop_assert_eq!(&l.sup[0], &rf[l.k - 1]);
+            prop_assert_eq!(&l.sup[1], &rd[l.k - 1]);
+            prop_assert_eq!(&l.shared.as_ref().unwrap().0, &rs[l.k - 1]);
+        }
+    }
+
+    #[test]
+    fn paired_float_backend_matches_reference(
+        (f, d) in (2usize..=5).prop_flat_map(|n| (mask(n..=n, 20_000), mask(n..=n, 20_000))),
+    ) {
+        let k = 6;
+        let levels = NormsJob::new(&[f.clone(), d.clone()], k).run();
+        let (rf, rd) = (sup_reference_levels(&f, k), sup_reference_levels(&d, k));
+        let rs = shared_reference_levels(&f, &d, k);
+        for l in &levels {
+            prop_assert_eq!(&l.sup[0], &rf[l.k - 1]);
+            prop_assert_eq!(&l.sup[1], &rd[l.k - 1]);
+            prop_assert_eq!(&l.shared.as_ref().unwrap().0, &rs[l.k - 1]);
+        }
+    }
+
+    /// Both modes, curves and surfaces, on random schemes.
+    #[test]
+    fn constants_match_reference_in_both_modes(s in scheme(4, 16), k in 1usize..=5) {
+        for mode in [Mode::Sound, Mode::Paper] {
+            let c = ConstantsJob::new(&s, mode, k, Which::Both).unwrap().run();
+            let curve_mask = match mode { Mode::Paper => eq4_mask(&s), Mode::Sound => eq7_d_mask(&s) };
+            let (f, d) = (eq7_f_mask(&s), eq7_d_mask(&s));
+            let (rc, rf, rd) = (
+                sup_reference_levels(&curve_mask, k),
+                sup_reference_levels(&f, k),
+                sup_reference_levels(&d, k),
+            );
+            let rs = shared_reference_levels(&f, &d, k);
+            for (cc, sc) in c.curve.iter().zip(&c.surface) {
+                prop_assert_eq!(&cc.d.0, &rc[cc.k0 - 1]);
+                prop_assert_eq!(&sc.f.0, &rf[sc.k0 - 1]);
+                prop_assert_eq!(&sc.g.0, &rd[sc.k0 - 1]);
+                let shared = rs[sc.k0 - 1].clone();
+                let fg = match mode { Mode::Paper => shared.clone(), Mode::Sound => &sc.f.0 * &sc.g.0 };
+                prop_assert_eq!(&sc.fg.0, &fg);
+                prop_assert_eq!(&sc.shared_j.0, &shared);
+            }
+        }
+    }
+
+    #[test]
+    fn class_coefficients_are_the_residue_class(d in mask(1..=6, 9), k in 1usize..=5, r in 0u64..32) {
+        let r = r % (1 << k);
+        let full = k_fold_mask(&d, k);
+        let class = class_coefficients(&d, k, r);
+        let m = 1usize << k;
+        let expect: Vec<&BigRational> = full.iter().skip(r as usize).step_by(m).collect();
+        for (i, c) in class.iter().enumerate() {
+            let e = expect.get(i).copied().cloned().unwrap_or_default();
+            prop_assert_eq!(c, &e);
+        }
+        prop_assert!(class.len() + 1 >= expect.len());
+    }
+}
+
+/// Exact ties between thousands of classes, with integers past i128, force the exact
+/// big-integer fallback after the f64 pass.
+#[test]
+fn ties_beyond_i128_fall_back_to_exact_big_integers() {
+    // Positive entries with equal even and odd sums: every class of every level has the same
+    // absolute sum, so all 2^k classes are candidates; the numerators make the walk's integer
+    // bound exceed i128.
+    let (a, b) = (BigInt::from(1_000_003), BigInt::from(1_000_033));
+    let den = BigInt::from(3) * (&a + &b);
+    let d: Vec<BigRational> = [&a, &b, &b, &a]
+        .iter()
+        .map(|n| BigRational::new((*n).clone(), den.clone()))
+        .collect();
+    let k = 11;
+    let mut job = NormsJob::new(std::slice::from_ref(&d), k);
+    assert_eq!(job.backend(), Backend::FloatThenExact);
+    while job.step(1000) != JobStatus::Done {}
+    assert_eq!(job.backend(), Backend::BigInt);
+    let reference = sup_reference_levels(&d, k);
+    for l in job.result().unwrap() {
+        assert_eq!(l.sup[0], reference[l.k - 1], "level {}", l.k);
+        // Every class sums to ((a + b)/den)^k = 3^-k.
+        assert_eq!(
+            l.sup[0],
+            BigRational::new(1.into(), BigInt::from(3).pow(l.k as u32))
+        );
+    }
+}
