@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup-web.sh
 
-cargo build --release --target wasm32-unknown-unknown -p subdepth-web
+cargo build --release --target wasm32-unknown-unknown -p subdepth-web --locked
 WASM="target/wasm32-unknown-unknown/release/subdepth_web.wasm"
 OUT="web/pkg/subdepth_web_bg.wasm"
 if [ ! -f "$OUT" ] || [ "$WASM" -nt "$OUT" ] || [ web/pkg/subdepth_web.js -ot "$WASM" ]; then

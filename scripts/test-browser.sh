@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # The browser test: builds the page, serves it on a free port, drives Debian's Chromium
-# headless with playwright-core (tests/browser/test.mjs), stops the server.
+# headless with playwright-core (tests/browser/test.mjs), stops the server. Also runs clippy for
+# wasm32 (the web-only code is not seen by the native clippy).
 # Prints `N passed, N failed` last; exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup-browser.sh
 scripts/build-web.sh
+echo "test-browser: clippy for wasm32"
+cargo clippy -p subdepth-web --target wasm32-unknown-unknown --locked -- -D warnings
 
 LOG="$(mktemp)"
 python3 scripts/serve.py 0 web -q >"$LOG" 2>&1 &

@@ -2,7 +2,7 @@
 //! them, copy them as CSV, LaTeX or JSON, and share the whole state as a permalink.
 //!
 //! The app ([`app::CalcApp`]) is plain egui and compiles natively, so its UI logic is tested with
-//! `egui_kittest`; [`web`] (wasm32 only) runs it with eframe in a canvas and exposes
+//! `egui_kittest`; the `web` module (wasm32 only) runs it with eframe in a canvas and exposes
 //! `window.subdepth` (see `web/index.html`). All numbers come from `subdepth-core`.
 
 pub mod adapter;
