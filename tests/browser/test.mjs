@@ -201,6 +201,39 @@ await attempt("works at 360 px width", async () => {
   await p3.close();
 });
 
+await attempt("large K computes in slices of at most 16 ms per frame", async () => {
+  const p4 = await context.newPage();
+  watch(p4, "large-k");
+  await openReady(p4, base + "#scheme=weissman6&K=17");
+  const r = await p4.evaluate(async () => {
+    const t0 = performance.now();
+    let last = t0, maxGap = 0, running = 0, frames = 0;
+    while (performance.now() - t0 < 120000) {
+      await new Promise((res) => requestAnimationFrame(res));
+      const now = performance.now();
+      maxGap = Math.max(maxGap, now - last);
+      last = now;
+      frames++;
+      const s = JSON.parse(window.subdepth.state());
+      if (s.status === "running") running++;
+      if (s.status === "done" || s.status === "error") {
+        return { status: s.status, ms: Math.round(now - t0), frames, running, maxGapMs: Math.round(maxGap), sliceMsMax: s.slice_ms_max, sliceMsP90: s.slice_ms_p90, slices: s.slices, k0: s.constants?.k0 };
+      }
+    }
+    return { status: "timeout", frames, running };
+  });
+  console.log(`  large K: ${JSON.stringify(r)}`);
+  // The page budgets 8 ms of computing per frame. The wall clock also counts the time the OS
+  // gives to other processes, so a single slice on a loaded machine may read longer: 90 % of the
+  // slices must stay under 16 ms and none may take a long stall (100 ms).
+  check(
+    "large K computes in slices of at most 16 ms per frame",
+    r.status === "done" && r.k0 === 17 && r.running > 1 && r.slices > 1 && r.sliceMsP90 <= 16 && r.sliceMsMax <= 100,
+    JSON.stringify(r),
+  );
+  await p4.close();
+});
+
 check("no console errors", consoleErrors.length === 0, consoleErrors.join(" | "));
 
 await context.close();

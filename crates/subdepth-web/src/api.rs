@@ -58,6 +58,13 @@ pub struct ShownState {
     pub depth_error: Option<String>,
     /// The error shown instead of the constants table, if any.
     pub error: Option<String>,
+    /// The longest time one frame spent computing so far, in milliseconds (the page keeps it
+    /// under ~16 ms by computing in slices).
+    pub slice_ms_max: f64,
+    /// The 90th percentile of those times, in milliseconds.
+    pub slice_ms_p90: f64,
+    /// How many frames computed.
+    pub slices: usize,
 }
 
 thread_local! {

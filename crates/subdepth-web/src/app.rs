@@ -156,6 +156,10 @@ pub struct CalcApp {
     pub both_modes: bool,
     /// Index of the polygon point being dragged.
     dragging: Option<usize>,
+    /// The longest computing slice of one frame.
+    max_slice: web_time::Duration,
+    /// Every computing slice of the current computation, in ms.
+    slices: Vec<f32>,
     /// The subdivision view's centre and span, kept while dragging.
     view_box: Option<[f64; 3]>,
     /// The last refinement and what it was for.
@@ -199,6 +203,8 @@ impl CalcApp {
             both_modes: true,
             dragging: None,
             view_box: None,
+            max_slice: web_time::Duration::ZERO,
+            slices: Vec::new(),
             refined: None,
         }
     }
@@ -235,6 +241,7 @@ impl CalcApp {
         }
         let req = self.settings.constants_request();
         if self.request.as_ref() != Some(&req) {
+            self.slices.clear();
             self.computation = Computation::start(&req);
             self.request = Some(req);
             self.publish();
@@ -262,28 +269,43 @@ impl CalcApp {
         }
         // The constants first, then the depth table, then the other mode, in one frame budget.
         let t0 = web_time::Instant::now();
-        let was_running = matches!(self.computation, Computation::Running { .. })
-            || matches!(self.depth, DepthState::Running(_));
+        let was_running = self.shown_running();
         let mut running = self.computation.advance(FRAME_BUDGET);
         if !running {
             let left = FRAME_BUDGET.saturating_sub(t0.elapsed());
             running = self.depth.advance(left, &mut self.chunk);
         }
-        if was_running && !running && !matches!(self.computation, Computation::Running { .. }) {
-            self.publish();
-        }
         if !running {
             let left = FRAME_BUDGET.saturating_sub(t0.elapsed());
             running = self.other.advance(left, &mut self.chunk);
         }
+        let took = t0.elapsed();
+        if was_running || running {
+            self.max_slice = self.max_slice.max(took);
+            self.slices.push(took.as_secs_f32() * 1e3);
+        }
+        if was_running && !self.shown_running() {
+            self.publish();
+        }
         running
+    }
+
+    /// Whether a table shown (constants or depth) is still being computed.
+    fn shown_running(&self) -> bool {
+        matches!(self.computation, Computation::Running { .. })
+            || matches!(self.depth, DepthState::Running(_))
+    }
+
+    /// The longest time one frame spent computing so far.
+    pub fn max_slice(&self) -> web_time::Duration {
+        self.max_slice
     }
 
     fn publish(&self) {
         let (status, error) = match &self.computation {
-            Computation::Running { .. } => ("running", None),
-            Computation::Done(_) => ("done", None),
             Computation::Failed(e) => ("error", Some(e.clone())),
+            _ if self.shown_running() => ("running", None),
+            _ => ("done", None),
         };
         publish(&ShownState {
             permalink: self.fragment(),
@@ -296,6 +318,13 @@ impl CalcApp {
                 _ => None,
             },
             error,
+            slice_ms_max: self.max_slice.as_secs_f64() * 1e3,
+            slice_ms_p90: {
+                let mut v = self.slices.clone();
+                v.sort_by(f32::total_cmp);
+                v.get(v.len() * 9 / 10).copied().unwrap_or(0.0) as f64
+            },
+            slices: self.slices.len(),
         });
     }
 

@@ -182,3 +182,25 @@ fn depth_table_is_the_cores_or_says_why_not() {
         assert!(h.state().depth_view().is_none());
     }
 }
+
+#[test]
+fn large_k_runs_in_slices_with_progress() {
+    // Count the frames the computation takes: more than one, so the page stays responsive.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1000.0, 2400.0))
+        .with_max_steps(100_000)
+        .build_ui_state(
+            |ui, (app, frames): &mut (CalcApp, usize)| {
+                app.ui(ui);
+                *frames += 1;
+            },
+            (CalcApp::from_fragment("#scheme=weissman6&K=14"), 0),
+        );
+    while h.state().0.report().is_none() && h.state().1 < 100_000 {
+        h.step();
+    }
+    let (app, frames) = h.state();
+    let r = app.report().expect("finishes");
+    assert_eq!(r.curve.len(), 14);
+    assert!(*frames > 2, "computed in {frames} frames");
+}
