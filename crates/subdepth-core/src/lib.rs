@@ -51,5 +51,10 @@ pub mod request;
 pub mod scheme;
 
 pub use constants::{Constants, Mode};
+
+/// The README's library example, compiled and run as a doctest.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
 pub use exact::Exact;
 pub use scheme::Scheme;
