@@ -39,11 +39,16 @@
 //!   `{"exact": "p/q", "value": 0.5}`.
 //! - `published` (default): the paper's Tables 1-12 as data ([`published`]).
 
+pub mod bounds;
 pub mod constants;
 pub mod convolution;
+pub mod depth;
+#[cfg(feature = "serde")]
+pub mod depth_request;
 pub mod difference;
 pub mod exact;
 pub mod expr;
+pub mod polygon;
 pub mod presets;
 #[cfg(feature = "published")]
 pub mod published;

@@ -1,0 +1,211 @@
+//! The scheme-only factors of the error bounds: γ of Theorem 1, η, τ, ξ of Theorem 4 and the
+//! prefactors `γβ` (curves) and `ψ` (surfaces) that multiply the convolution constants.
+//!
+//! # How Theorem 4 is read
+//!
+//! The seed text of Theorem 4 was extracted from a PDF and repeats the η lines several times.
+//! The readable, non-repeated set is implemented here, with
+//! `S_e = Σ_{r=1}^{t} |a_{e,r}|`, `A_e = Σ_{m=0}^{t} |a_{e,m}|` and
+//! `T_e = Σ_{q=1}^{t−1} |ã_{e,q}|` (ã of Theorem 1; note the sums start at `q = 1` as printed):
+//!
+//! | | e = 0 … | |
+//! |---|---|---|
+//! | η1 = `|a00| (S0 + T0)` | η2 = `|a00| (S1 + T1) + 1/2` | η3 = `|a10| (S0 + T0)`, η4 = `|a10| (S1 + T1) + 1/4` |
+//! | τ1 = `S0 + A0 T0` | τ2 = `S0 + A1 T0` | τ3 = `S1 + A0 T1 + 1/2`, τ4 = `S1 + A1 T1 + 1/2` |
+//! | ξ1 = `S0 (S0 + T0)` | ξ2 = `S0 (S1 + T1)` | ξ3 = `S1 (S0 + T0)`, ξ4 = `S1 (S1 + T1) + 1/4` |
+//!
+//! and `η = max ηi`, `τ = max τi`, `ξ = max ξi`. These are the paper's numbers; whether they bound
+//! anything is not claimed (the sound surface factor is [`sound_surface_factor`]).
+//!
+//! # The sound surface factor
+//!
+//! With `F^k` the piecewise-bilinear surface through `f^k_{i,j}` at `(i/2^k, j/2^k)`, `F^k`
+//! restricted to a cell of level `k + 1` is still bilinear, so `F^{k+1} − F^k` is piecewise
+//! bilinear on the fine grid and its sup is attained at fine vertices. At the fine vertex
+//! `(2i + e1, 2j + e2)` it equals `((A_{e1} ⊗ A_{e2}) − (L_{e1} ⊗ L_{e2})) f^k`, where `A_e` is rule
+//! `e` of eq. (1), `L_0 f = f_i` and `L_1 f = (f_i + f_{i+1})/2`. Splitting
+//! `A⊗A − L⊗L = (A − L)⊗A + L⊗(A − L)` (or the mirror `(A − L)⊗L + A⊗(A − L)`) and using
+//! `A_e − L_e = Σ_q ã_{e,q} Δ_{i+q}` (the identity behind Theorem 1, with `ã_{1,0}` carrying the
+//! `−1/2`), and `‖L_e‖ = 1`:
+//!
+//! `‖F^{k+1} − F^k‖∞ ≤ max_{e1,e2} min( g_{e1} A_{e2} ‖Δ1 f^k‖ + g_{e2} ‖Δ2 f^k‖,
+//!                                       g_{e1} ‖Δ1 f^k‖ + A_{e1} g_{e2} ‖Δ2 f^k‖ )`
+//!
+//! with `g_e = Σ_{q=0}^{t−1} |ã_{e,q}|`. The direction-1 differences evolve by `S_b ⊗ S_a`
+//! (difference rule in direction 1, the scheme in direction 2), whose k-fold ∞-norm is exactly
+//! `G_k F_k`; the direction-2 differences by `S_a ⊗ S_b`, the same norm. So
+//! `‖Δ1 f^k‖ ≤ P_k β1`, `‖Δ2 f^k‖ ≤ P_k β2` with one `P_k ≥ ‖(S_b ⊗ S_a)^k‖∞`, and the factor
+//! above evaluated at `(β1, β2)` multiplies `P_k`. β3 is not needed.
+
+use num_rational::BigRational;
+use num_traits::{Signed, Zero};
+
+use crate::scheme::Scheme;
+
+fn half() -> BigRational {
+    BigRational::new(1.into(), 2.into())
+}
+
+fn quarter() -> BigRational {
+    BigRational::new(1.into(), 4.into())
+}
+
+fn abs_sum<'a>(xs: impl IntoIterator<Item = &'a BigRational>) -> BigRational {
+    xs.into_iter().map(|x| x.abs()).sum()
+}
+
+/// Theorem 1: the coefficients `ã_{0,j} = Σ_{i=j+1}^{t} a_{0,i}`,
+/// `ã_{1,0} = Σ_{i=1}^{t} a_{1,i} − 1/2`, `ã_{1,j} = Σ_{i=j+1}^{t} a_{1,i}` (`j = 0..t−1`).
+///
+/// They express rule (1) against the polygon itself:
+/// `f^{k+1}_{2i} − f^k_i = Σ_j ã_{0,j} Δf^k_{i+j}` and
+/// `f^{k+1}_{2i+1} − (f^k_i + f^k_{i+1})/2 = Σ_j ã_{1,j} Δf^k_{i+j}`.
+///
+/// ```
+/// use subdepth_core::{presets::preset, bounds::a_tilde};
+/// let [t0, t1] = a_tilde(&preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap());
+/// assert_eq!(t0[0].to_string(), "1/4");  // a_{0,1}
+/// assert_eq!(t1[0].to_string(), "1/4");  // a_{1,1} − 1/2
+/// ```
+pub fn a_tilde(s: &Scheme) -> [Vec<BigRational>; 2] {
+    let t = s.t();
+    let mut out: [Vec<BigRational>; 2] = [Vec::new(), Vec::new()];
+    for (e, o) in out.iter_mut().enumerate() {
+        let a = s.rule(e);
+        for j in 0..t {
+            let mut v: BigRational = a[j + 1..].iter().sum();
+            if e == 1 && j == 0 {
+                v -= half();
+            }
+            o.push(v);
+        }
+    }
+    out
+}
+
+/// Theorem 1: `g_e = Σ_{j=0}^{t−1} |ã_{e,j}|` for `e = 0, 1`.
+pub fn a_tilde_sums(s: &Scheme) -> [BigRational; 2] {
+    let [t0, t1] = a_tilde(s);
+    [abs_sum(&t0), abs_sum(&t1)]
+}
+
+/// Theorem 1: `γ = max(Σ_{j=0}^{t−1} |ã_{0,j}|, Σ_{j=0}^{t−1} |ã_{1,j}|)`, so that
+/// `‖F^{k+1} − F^k‖∞ ≤ γ ‖Δf^k‖∞` for the piecewise-linear `F^k` through `f^k_i` at `i/2^k`.
+///
+/// ```
+/// use subdepth_core::{presets::preset, bounds::gamma};
+/// let g = |n: &str| gamma(&preset(n).unwrap().scheme::<&str>(&[]).unwrap()).to_string();
+/// assert_eq!(g("chaikin"), "1/4");
+/// assert_eq!(g("linear"), "0"); // the limit is the polygon itself
+/// ```
+pub fn gamma(s: &Scheme) -> BigRational {
+    let [g0, g1] = a_tilde_sums(s);
+    g0.max(g1)
+}
+
+/// Theorem 4's η1..η4, τ1..τ4, ξ1..ξ4 and their maxima η, τ, ξ (read as in the module docs).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SurfaceCoefficients {
+    /// η1..η4.
+    pub eta: [BigRational; 4],
+    /// τ1..τ4.
+    pub tau: [BigRational; 4],
+    /// ξ1..ξ4.
+    pub xi: [BigRational; 4],
+}
+
+fn max4(v: &[BigRational; 4]) -> BigRational {
+    v.iter().max().expect("four").clone()
+}
+
+impl SurfaceCoefficients {
+    /// Theorem 4: η1..η4, τ1..τ4, ξ1..ξ4 of a scheme.
+    ///
+    /// ```
+    /// use subdepth_core::{presets::preset, bounds::SurfaceCoefficients};
+    /// let c = SurfaceCoefficients::new(&preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap());
+    /// // t = 1: T_e are empty sums; S0 = 1/4, S1 = 3/4, |a00| = 3/4, |a10| = 1/4.
+    /// assert_eq!(c.eta_max().to_string(), "17/16");   // η2 = 3/4 · 3/4 + 1/2
+    /// assert_eq!(c.tau_max().to_string(), "5/4");     // τ3 = 3/4 + 1/2
+    /// assert_eq!(c.xi_max().to_string(), "13/16");    // ξ4 = 9/16 + 1/4
+    /// ```
+    pub fn new(s: &Scheme) -> Self {
+        let t = s.t();
+        let [at0, at1] = a_tilde(s);
+        let sr = |e: usize| abs_sum(&s.rule(e)[1..]);
+        let am = |e: usize| abs_sum(s.rule(e));
+        let tq = |v: &Vec<BigRational>| -> BigRational {
+            if t >= 2 {
+                abs_sum(&v[1..t])
+            } else {
+                BigRational::zero()
+            }
+        };
+        let (s0, s1, a0, a1) = (sr(0), sr(1), am(0), am(1));
+        let (t0, t1) = (tq(&at0), tq(&at1));
+        let a00 = s.a0()[0].abs();
+        let a10 = s.a1()[0].abs();
+        let p0 = &s0 + &t0;
+        let p1 = &s1 + &t1;
+        SurfaceCoefficients {
+            eta: [
+                &a00 * &p0,
+                &a00 * &p1 + half(),
+                &a10 * &p0,
+                &a10 * &p1 + quarter(),
+            ],
+            tau: [
+                &s0 + &a0 * &t0,
+                &s0 + &a1 * &t0,
+                &s1 + &a0 * &t1 + half(),
+                &s1 + &a1 * &t1 + half(),
+            ],
+            xi: [&s0 * &p0, &s0 * &p1, &s1 * &p0, &s1 * &p1 + quarter()],
+        }
+    }
+    /// η = max ηi.
+    pub fn eta_max(&self) -> BigRational {
+        max4(&self.eta)
+    }
+    /// τ = max τi.
+    pub fn tau_max(&self) -> BigRational {
+        max4(&self.tau)
+    }
+    /// ξ = max ξi.
+    pub fn xi_max(&self) -> BigRational {
+        max4(&self.xi)
+    }
+    /// Theorem 4 / Theorem 6: `ψ = η β1 + τ β2 + ξ β3` (paper mode).
+    pub fn psi(&self, betas: &[BigRational; 3]) -> BigRational {
+        self.eta_max() * &betas[0] + self.tau_max() * &betas[1] + self.xi_max() * &betas[2]
+    }
+}
+
+/// Sound surface factor (module docs): a `c` with `‖F^{k+1} − F^k‖∞ ≤ c · P_k` whenever
+/// `‖Δ1 f^k‖∞ ≤ P_k β1` and `‖Δ2 f^k‖∞ ≤ P_k β2`:
+/// `c = max_{e1,e2} min(g_{e1} A_{e2} β1 + g_{e2} β2, g_{e1} β1 + A_{e1} g_{e2} β2)`.
+///
+/// ```
+/// use subdepth_core::{presets::preset, bounds::sound_surface_factor};
+/// use num_rational::BigRational;
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// let one = BigRational::from_integer(1.into());
+/// // g_0 = g_1 = 1/4, A_e = 1: c = 1/4 + 1/4.
+/// assert_eq!(sound_surface_factor(&s, &one, &one).to_string(), "1/2");
+/// ```
+pub fn sound_surface_factor(s: &Scheme, beta1: &BigRational, beta2: &BigRational) -> BigRational {
+    let g = a_tilde_sums(s);
+    let a = [abs_sum(s.a0()), abs_sum(s.a1())];
+    let mut best = BigRational::zero();
+    for e1 in 0..2 {
+        for e2 in 0..2 {
+            let split1 = &g[e1] * &a[e2] * beta1 + &g[e2] * beta2;
+            let split2 = &g[e1] * beta1 + &a[e1] * &g[e2] * beta2;
+            let c = split1.min(split2);
+            if c > best {
+                best = c;
+            }
+        }
+    }
+    best
+}

@@ -1,0 +1,435 @@
+//! The depth request and report: the JSON shared by `subdepth depth --json` and the web page.
+//!
+//! A request (every field optional except the scheme and `eps`):
+//!
+//! ```json
+//! {"scheme": "chaikin", "beta": "0.097", "eps": ["0.0008", "2.4e-11"],
+//!  "k0": 5, "mode": "paper", "surface": false, "rounding": "nearest"}
+//! ```
+//!
+//! `beta` may be replaced by `polygon`: a curve as points `[["0","0"],["1","0"],…]`, a surface as
+//! a grid `[[["0","0","0"],…],…]`, or the text of a polygon file (see [`crate::polygon`]); with
+//! `closed: true` a curve also measures `p_0 − p_{n−1}`, and `norm` is `"max"` (default) or
+//! `"euclidean"`. For a surface, `beta` sets `β1 = β2 = β3`, or `betas: ["b1","b2","b3"]` gives
+//! them separately.
+//!
+//! The report:
+//!
+//! ```json
+//! {"mode": "paper", "gamma": {"exact": "1/4", "value": 0.25}, "beta": {…},
+//!  "rows": [{"k0": 1, "constant": {…}, "depths": [{"eps": "0.0008", "k": 6, "steps": 6}]}]}
+//! ```
+//!
+//! `steps` is the number of refinement steps: `k · k0` in paper mode (where `k` counts blocks of
+//! `k0` steps, Theorem 3/6), `k` in sound mode. `k` and `steps` are `null` where no depth exists
+//! (the row's constants never drop below 1).
+//!
+//! ```
+//! use subdepth_core::depth_request::DepthRequest;
+//! let req: DepthRequest = serde_json::from_str(
+//!     r#"{"scheme": "chaikin", "beta": "0.097", "eps": ["0.0008"], "k0": 2, "mode": "paper"}"#,
+//! ).unwrap();
+//! let report = req.run().unwrap();
+//! assert_eq!(report.rows[0].depths[0].k, Some(6));
+//! assert_eq!(report.rows[1].depths[0].steps, Some(2 * report.rows[1].depths[0].k.unwrap()));
+//! let json = serde_json::to_value(&report).unwrap();
+//! assert_eq!(json["gamma"]["exact"], "1/4");
+//! ```
+
+use num_rational::BigRational;
+use num_traits::{One, Signed};
+
+use crate::bounds::{SurfaceCoefficients, gamma, sound_surface_factor};
+use crate::constants::{Constants, ConstantsJob, Mode, Which};
+use crate::convolution::JobStatus;
+use crate::depth::{Rounding, SoundTail, paper_depth};
+use crate::exact::Exact;
+use crate::expr::parse_value;
+use crate::polygon::{Norm, PolygonData, curve_beta, grid_betas, parse_polygon};
+use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec};
+
+/// A control polygon given inline.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(untagged))]
+pub enum PolygonInput {
+    /// The text of a polygon file.
+    Text(String),
+    /// A curve: points, each a list of coordinates (exact expressions).
+    Curve(Vec<Vec<String>>),
+    /// A surface: rows of points.
+    Grid(Vec<Vec<Vec<String>>>),
+}
+
+/// A depth request (the CLI's `depth`).
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default))]
+pub struct DepthRequest {
+    /// The scheme.
+    #[cfg_attr(feature = "serde", serde(flatten))]
+    pub scheme: SchemeSpec,
+    /// β given directly (for a surface: β1 = β2 = β3 = β).
+    pub beta: Option<String>,
+    /// `[β1, β2, β3]` of a surface, given directly.
+    pub betas: Option<Vec<String>>,
+    /// The control polygon or grid to measure β from.
+    pub polygon: Option<PolygonInput>,
+    /// A closed curve (β also measures the closing edge).
+    pub closed: bool,
+    /// The norm on `R^N` (default max).
+    pub norm: Option<Norm>,
+    /// The tolerances ε (exact expressions, each `> 0`).
+    pub eps: Vec<String>,
+    /// Largest k0 (default 5): rows `k0 = 1..=K`.
+    pub k0: Option<usize>,
+    /// sound (default) or paper.
+    pub mode: Option<Mode>,
+    /// Surfaces (Theorems 4-6) instead of curves (Theorems 1-3).
+    pub surface: bool,
+    /// Paper mode's rounding (default nearest).
+    pub rounding: Option<Rounding>,
+}
+
+/// One cell: the depth for one ε.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct DepthCell {
+    /// ε as given.
+    pub eps: String,
+    /// Paper mode: blocks of `k0` steps (Theorem 3/6); sound mode: refinement steps. `null` when
+    /// no depth exists.
+    pub k: Option<u64>,
+    /// Refinement steps (`k · k0` in paper mode, `k` in sound mode), or `null`.
+    pub steps: Option<u64>,
+}
+
+/// One row `k0` of a depth table.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct DepthRow {
+    /// Number of convolutions.
+    pub k0: usize,
+    /// The row's constant: `D_{k0}` (curves) or the mode's `F_{k0}G_{k0}` (surfaces).
+    pub constant: Exact,
+    /// Whether a depth exists in this row (paper: constant < 1; sound: some `D_i < 1`, `i ≤ k0`).
+    pub contractive: bool,
+    /// One cell per ε.
+    pub depths: Vec<DepthCell>,
+}
+
+/// The result of a [`DepthRequest`]: the CLI's `depth --json` object.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct DepthReport {
+    /// The mode of every number here.
+    pub mode: Mode,
+    /// Paper mode's rounding rule (`null` in sound mode).
+    pub rounding: Option<Rounding>,
+    /// Surfaces or curves.
+    pub surface: bool,
+    /// The scheme, exactly.
+    pub scheme: SchemeInfo,
+    /// What `k` counts: `"blocks of k0 steps"` (paper) or `"refinement steps"` (sound).
+    pub k_counts: String,
+    /// γ of Theorem 1.
+    pub gamma: Exact,
+    /// β (curves), or `max(β1, β2, β3)` (surfaces).
+    pub beta: Exact,
+    /// `[β1, β2, β3]` for surfaces, else `null`.
+    pub betas: Option<Vec<Exact>>,
+    /// The factor in front of the constants: `γβ` (curves), `ψ = ηβ1 + τβ2 + ξβ3` (paper
+    /// surfaces) or the sound surface factor ([`crate::bounds::sound_surface_factor`]).
+    pub prefactor: Exact,
+    /// Rows `k0 = 1..=K`.
+    pub rows: Vec<DepthRow>,
+}
+
+fn parse_num(what: &str, text: &str) -> Result<BigRational, RequestError> {
+    parse_value(text).map_err(|e| RequestError::Invalid(format!("{what} '{text}': {e}")))
+}
+
+fn parse_points(p: &[Vec<String>]) -> Result<Vec<Vec<BigRational>>, RequestError> {
+    p.iter()
+        .enumerate()
+        .map(|(i, pt)| {
+            pt.iter()
+                .map(|c| parse_num(&format!("polygon point {}", i + 1), c))
+                .collect()
+        })
+        .collect()
+}
+
+/// Resolved β values: a curve's β or a surface's `[β1, β2, β3]`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Betas {
+    /// Theorem 1's β.
+    Curve(BigRational),
+    /// Theorem 4's β1, β2, β3.
+    Surface([BigRational; 3]),
+}
+
+impl DepthRequest {
+    /// The β (or β1, β2, β3) of this request, validated (`β ≥ 0`).
+    pub fn betas(&self) -> Result<Betas, RequestError> {
+        let norm = self.norm.unwrap_or_default();
+        let given = [
+            self.beta.is_some(),
+            self.betas.is_some(),
+            self.polygon.is_some(),
+        ];
+        if given.iter().filter(|x| **x).count() != 1 {
+            return Err(RequestError::Invalid(
+                "give exactly one of beta, betas (surfaces) or polygon".into(),
+            ));
+        }
+        let check = |b: BigRational| -> Result<BigRational, RequestError> {
+            if b.is_negative() {
+                Err(RequestError::Invalid(format!(
+                    "β must not be negative (got {})",
+                    crate::expr::format_exact(&b)
+                )))
+            } else {
+                Ok(b)
+            }
+        };
+        let poly_err = |e: crate::polygon::PolygonError| RequestError::Invalid(e.to_string());
+        if let Some(b) = &self.beta {
+            let b = check(parse_num("beta", b)?)?;
+            return Ok(if self.surface {
+                Betas::Surface([b.clone(), b.clone(), b])
+            } else {
+                Betas::Curve(b)
+            });
+        }
+        if let Some(bs) = &self.betas {
+            if !self.surface || bs.len() != 3 {
+                return Err(RequestError::Invalid(
+                    "betas takes three values [β1, β2, β3] and only for a surface".into(),
+                ));
+            }
+            let v: Vec<BigRational> = bs
+                .iter()
+                .map(|b| parse_num("beta", b).and_then(check))
+                .collect::<Result<_, _>>()?;
+            return Ok(Betas::Surface([v[0].clone(), v[1].clone(), v[2].clone()]));
+        }
+        let data = match self.polygon.as_ref().expect("one given") {
+            PolygonInput::Text(t) => parse_polygon(t).map_err(poly_err)?,
+            PolygonInput::Curve(p) => PolygonData::Curve(parse_points(p)?),
+            PolygonInput::Grid(g) => PolygonData::Grid(
+                g.iter()
+                    .map(|r| parse_points(r))
+                    .collect::<Result<_, _>>()?,
+            ),
+        };
+        match (data, self.surface) {
+            (PolygonData::Curve(p), false) => Ok(Betas::Curve(
+                curve_beta(&p, self.closed, norm).map_err(poly_err)?,
+            )),
+            (PolygonData::Grid(g), true) => {
+                Ok(Betas::Surface(grid_betas(&g, norm).map_err(poly_err)?))
+            }
+            (PolygonData::Curve(_), true) => Err(RequestError::Invalid(
+                "a surface needs a grid: rows of points separated by blank lines".into(),
+            )),
+            (PolygonData::Grid(_), false) => Err(RequestError::Invalid(
+                "the polygon is a grid (rows separated by blank lines): add surface for a surface"
+                    .into(),
+            )),
+        }
+    }
+
+    /// Validates the request and prepares the constants walk ([`DepthJob`]).
+    pub fn start(&self) -> Result<DepthJob, RequestError> {
+        let (scheme, info) = self.scheme.resolve()?;
+        let mode = self.mode.unwrap_or_default();
+        let k0 = self.k0.unwrap_or(DEFAULT_K0);
+        if self.eps.is_empty() {
+            return Err(RequestError::Invalid("no ε given (eps)".into()));
+        }
+        let mut eps = Vec::new();
+        for e in &self.eps {
+            let v = parse_num("eps", e)?;
+            if !v.is_positive() {
+                return Err(RequestError::Invalid(format!(
+                    "ε must be positive (got '{}')",
+                    e.trim()
+                )));
+            }
+            eps.push((e.trim().to_string(), v));
+        }
+        let betas = self.betas()?;
+        let which = if self.surface {
+            Which::Surface
+        } else {
+            Which::Curve
+        };
+        let job = ConstantsJob::new(&scheme, mode, k0, which)?;
+        Ok(DepthJob {
+            job,
+            scheme,
+            info,
+            mode,
+            k0,
+            eps,
+            betas,
+            rounding: self.rounding.unwrap_or_default(),
+        })
+    }
+
+    /// Computes the report to the end.
+    pub fn run(&self) -> Result<DepthReport, RequestError> {
+        let mut job = self.start()?;
+        while job.step(1 << 16) != JobStatus::Done {}
+        job.finish()
+    }
+}
+
+/// A depth computation in progress: the constants walk, then the depth tables.
+pub struct DepthJob {
+    job: ConstantsJob,
+    scheme: crate::scheme::Scheme,
+    info: SchemeInfo,
+    mode: Mode,
+    k0: usize,
+    eps: Vec<(String, BigRational)>,
+    betas: Betas,
+    rounding: Rounding,
+}
+
+impl DepthJob {
+    /// Advances the constants walk by at most `budget` class nodes.
+    pub fn step(&mut self, budget: u64) -> JobStatus {
+        self.job.step(budget)
+    }
+
+    /// The report, once [`step`](Self::step) reported [`JobStatus::Done`].
+    pub fn finish(self) -> Result<DepthReport, RequestError> {
+        let c = self
+            .job
+            .result()
+            .ok_or_else(|| RequestError::Invalid("the constants walk has not finished".into()))?;
+        build_report(
+            &self.scheme,
+            self.info,
+            self.mode,
+            self.k0,
+            &self.eps,
+            &self.betas,
+            self.rounding,
+            &c,
+        )
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn build_report(
+    scheme: &crate::scheme::Scheme,
+    info: SchemeInfo,
+    mode: Mode,
+    k0: usize,
+    eps: &[(String, BigRational)],
+    betas: &Betas,
+    rounding: Rounding,
+    c: &Constants,
+) -> Result<DepthReport, RequestError> {
+    let g = gamma(scheme);
+    let (surface, beta, beta_list, prefactor, constants): (
+        bool,
+        BigRational,
+        Option<Vec<Exact>>,
+        BigRational,
+        Vec<BigRational>,
+    ) = match betas {
+        Betas::Curve(b) => (
+            false,
+            b.clone(),
+            None,
+            &g * b,
+            c.curve.iter().map(|x| x.d.0.clone()).collect(),
+        ),
+        Betas::Surface(bs) => {
+            let pre = match mode {
+                Mode::Paper => SurfaceCoefficients::new(scheme).psi(bs),
+                Mode::Sound => sound_surface_factor(scheme, &bs[0], &bs[1]),
+            };
+            (
+                true,
+                bs.iter().max().expect("three").clone(),
+                Some(bs.iter().cloned().map(Exact).collect()),
+                pre,
+                c.surface.iter().map(|x| x.fg.0.clone()).collect(),
+            )
+        }
+    };
+    let values: Vec<BigRational> = eps.iter().map(|e| e.1.clone()).collect();
+    let err = |e: crate::depth::DepthError| RequestError::Invalid(e.to_string());
+    let one = BigRational::one();
+    let rows: Vec<DepthRow> = match mode {
+        Mode::Paper => constants
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                let k0 = i + 1;
+                let depths = eps
+                    .iter()
+                    .map(|(text, v)| {
+                        let k = paper_depth(&prefactor, d, v, rounding).map_err(err)?;
+                        Ok(DepthCell {
+                            eps: text.clone(),
+                            k,
+                            steps: k.map(|k| k * k0 as u64),
+                        })
+                    })
+                    .collect::<Result<Vec<_>, RequestError>>()?;
+                Ok(DepthRow {
+                    k0,
+                    constant: Exact(d.clone()),
+                    contractive: d < &one,
+                    depths,
+                })
+            })
+            .collect::<Result<_, RequestError>>()?,
+        Mode::Sound => {
+            let tail = SoundTail::new(constants.clone());
+            let table = tail
+                .depth_table(constants.len(), &prefactor, &values)
+                .map_err(err)?;
+            table
+                .iter()
+                .enumerate()
+                .map(|(i, row)| DepthRow {
+                    k0: i + 1,
+                    constant: Exact(constants[i].clone()),
+                    contractive: constants[..=i].iter().any(|d| d < &one),
+                    depths: row
+                        .iter()
+                        .zip(eps)
+                        .map(|(n, (text, _))| DepthCell {
+                            eps: text.clone(),
+                            k: *n,
+                            steps: *n,
+                        })
+                        .collect(),
+                })
+                .collect()
+        }
+    };
+    let _ = k0;
+    Ok(DepthReport {
+        mode,
+        rounding: (mode == Mode::Paper).then_some(rounding),
+        surface,
+        scheme: info,
+        k_counts: match mode {
+            Mode::Paper => "blocks of k0 steps".into(),
+            Mode::Sound => "refinement steps".into(),
+        },
+        gamma: Exact(g),
+        beta: Exact(beta),
+        betas: beta_list,
+        prefactor: Exact(prefactor),
+        rows,
+    })
+}

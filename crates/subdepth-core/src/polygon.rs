@@ -1,0 +1,343 @@
+//! Control polygons and grids, and the β of Theorems 1 and 4 measured from them.
+//!
+//! Points live in `R^N` for any `N ≥ 1`. The default norm is the max norm, exact; the Euclidean
+//! norm is available as a rigorous rational upper bound (every bound of this crate holds for any
+//! norm on `R^N`, since the schemes act coordinate-wise with scalar coefficients).
+//!
+//! The text format (the CLI's `--polygon FILE`): one point per line, coordinates separated by
+//! commas and/or spaces, each an exact expression (`1/3`, `0.25`, `-2e-3`); `#` starts a comment;
+//! a surface is a grid whose rows are separated by one or more blank lines.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{Signed, Zero};
+
+use crate::expr::{format_exact, parse_value};
+
+/// A point of `R^N`.
+pub type Point = Vec<BigRational>;
+
+/// Why a polygon was refused; the message names the line and column where it applies.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PolygonError {
+    /// A coordinate that does not parse.
+    #[error("line {line}, column {column}: coordinate '{text}': {reason}")]
+    BadCoordinate {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column of the coordinate.
+        column: usize,
+        /// The coordinate text.
+        text: String,
+        /// Why it does not parse.
+        reason: String,
+    },
+    /// A point with a different dimension than the first one.
+    #[error(
+        "line {line}, column {column}: point has {found} coordinates, but the first point has {expected}"
+    )]
+    Ragged {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column of the first coordinate beyond or of the point.
+        column: usize,
+        /// Coordinates found.
+        found: usize,
+        /// Coordinates expected.
+        expected: usize,
+    },
+    /// A grid row of a different length than the first row.
+    #[error("line {line}: grid row {row} has {found} points, but the first row has {expected}")]
+    RaggedRow {
+        /// 1-based line where the row starts.
+        line: usize,
+        /// 1-based row number.
+        row: usize,
+        /// Points found.
+        found: usize,
+        /// Points expected.
+        expected: usize,
+    },
+    /// No points at all.
+    #[error("the polygon is empty: give at least two points")]
+    Empty,
+    /// Too few points to have a difference.
+    #[error("{0}")]
+    TooSmall(String),
+}
+
+/// Which norm on `R^N` measures differences.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Norm {
+    /// `max_c |x_c|`, exact (default).
+    #[default]
+    Max,
+    /// `sqrt(Σ x_c²)`, as a rational upper bound within a relative `2^-64`.
+    Euclidean,
+}
+
+/// A parsed polygon file: a curve's points, or a surface's grid (rows of points).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PolygonData {
+    /// Points `p_0, p_1, …`.
+    Curve(Vec<Point>),
+    /// Rows `p_{i,0}, p_{i,1}, …` for `i = 0, 1, …`.
+    Grid(Vec<Vec<Point>>),
+}
+
+/// Parses the text format of the module docs. One block of points is a [`PolygonData::Curve`];
+/// several blocks separated by blank lines are a [`PolygonData::Grid`] (all rows equally long).
+///
+/// ```
+/// use subdepth_core::polygon::{parse_polygon, PolygonData};
+/// let p = parse_polygon("# a square\n0, 0\n1 0\n1,1\n0 1\n").unwrap();
+/// assert!(matches!(p, PolygonData::Curve(ref v) if v.len() == 4));
+/// let err = parse_polygon("0 0\n1 0 2\n").unwrap_err();
+/// assert_eq!(err.to_string(), "line 2, column 5: point has 3 coordinates, but the first point has 2");
+/// ```
+pub fn parse_polygon(text: &str) -> Result<PolygonData, PolygonError> {
+    let mut blocks: Vec<(usize, Vec<Point>)> = Vec::new();
+    let mut current: Vec<Point> = Vec::new();
+    let mut current_start = 0usize;
+    let mut dim: Option<usize> = None;
+    for (ln, raw) in text.lines().enumerate() {
+        let line = ln + 1;
+        let content = raw.split('#').next().unwrap_or("");
+        if content.trim().is_empty() {
+            // A comment-only line does not separate rows; a truly blank one does.
+            if raw.trim().is_empty() && !current.is_empty() {
+                blocks.push((current_start, std::mem::take(&mut current)));
+            }
+            continue;
+        }
+        let mut coords = Vec::new();
+        let mut cols = Vec::new();
+        let mut start: Option<usize> = None;
+        let chars: Vec<(usize, char)> = content.char_indices().collect();
+        for (idx, &(_, c)) in chars.iter().enumerate() {
+            let sep = c == ',' || c.is_whitespace();
+            match (sep, start) {
+                (false, None) => start = Some(idx),
+                (true, Some(s)) => {
+                    coords.push(chars[s..idx].iter().map(|x| x.1).collect::<String>());
+                    cols.push(s + 1);
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        if let Some(s) = start {
+            coords.push(chars[s..].iter().map(|x| x.1).collect::<String>());
+            cols.push(s + 1);
+        }
+        let mut point = Vec::with_capacity(coords.len());
+        for (text, &column) in coords.iter().zip(&cols) {
+            let v = parse_value(text).map_err(|e| PolygonError::BadCoordinate {
+                line,
+                column,
+                text: text.clone(),
+                reason: e.to_string(),
+            })?;
+            point.push(v);
+        }
+        match dim {
+            None => dim = Some(point.len()),
+            Some(d) if d != point.len() => {
+                let column = if point.len() > d {
+                    cols[d]
+                } else {
+                    cols.last().copied().unwrap_or(1)
+                };
+                return Err(PolygonError::Ragged {
+                    line,
+                    column,
+                    found: point.len(),
+                    expected: d,
+                });
+            }
+            _ => {}
+        }
+        if current.is_empty() {
+            current_start = line;
+        }
+        current.push(point);
+    }
+    if !current.is_empty() {
+        blocks.push((current_start, current));
+    }
+    match blocks.len() {
+        0 => Err(PolygonError::Empty),
+        1 => Ok(PolygonData::Curve(blocks.pop().expect("one").1)),
+        _ => {
+            let expected = blocks[0].1.len();
+            for (row, (line, b)) in blocks.iter().enumerate() {
+                if b.len() != expected {
+                    return Err(PolygonError::RaggedRow {
+                        line: *line,
+                        row: row + 1,
+                        found: b.len(),
+                        expected,
+                    });
+                }
+            }
+            Ok(PolygonData::Grid(blocks.into_iter().map(|b| b.1).collect()))
+        }
+    }
+}
+
+/// A rational `r ≥ sqrt(x)` (equal when `x` is the square of a rational), within a relative
+/// `2^-64` of it. `x ≥ 0`.
+///
+/// ```
+/// use subdepth_core::polygon::sqrt_upper;
+/// use num_rational::BigRational;
+/// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+/// assert_eq!(sqrt_upper(&q(9, 4)), q(3, 2));
+/// let r = sqrt_upper(&q(2, 1));
+/// assert!(&r * &r >= q(2, 1) && r < q(141422, 100000));
+/// ```
+pub fn sqrt_upper(x: &BigRational) -> BigRational {
+    if x.is_zero() || x.is_negative() {
+        return BigRational::zero();
+    }
+    let (p, q) = (x.numer(), x.denom());
+    let (sp, sq) = (p.sqrt(), q.sqrt());
+    if &(&sp * &sp) == p && &(&sq * &sq) == q {
+        return BigRational::new(sp, sq);
+    }
+    // sqrt(p/q) = sqrt(p q · 4^s) / (q 2^s).
+    let shift = 64 + (p.bits().max(q.bits()) as usize);
+    let m: BigInt = p * q << (2 * shift);
+    let r = m.sqrt() + 1u32;
+    BigRational::new(r, q << shift)
+}
+
+/// The norm of a difference vector.
+pub fn norm(v: &[BigRational], n: Norm) -> BigRational {
+    match n {
+        Norm::Max => v
+            .iter()
+            .map(|x| x.abs())
+            .max()
+            .unwrap_or_else(BigRational::zero),
+        Norm::Euclidean => sqrt_upper(&v.iter().map(|x| x * x).sum()),
+    }
+}
+
+fn diff_norm(a: &Point, b: &Point, n: Norm) -> BigRational {
+    let d: Vec<BigRational> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+    norm(&d, n)
+}
+
+/// Theorem 1: `β = max_i ‖Δp_i^0‖ = max_i ‖p_{i+1} − p_i‖` (and `‖p_0 − p_{n−1}‖` for a closed
+/// polygon).
+///
+/// ```
+/// use subdepth_core::polygon::{parse_polygon, curve_beta, Norm, PolygonData};
+/// let PolygonData::Curve(p) = parse_polygon("0 0\n3 4\n3 5").unwrap() else { panic!() };
+/// assert_eq!(curve_beta(&p, false, Norm::Max).unwrap().to_string(), "4");
+/// assert_eq!(curve_beta(&p, false, Norm::Euclidean).unwrap().to_string(), "5");
+/// assert_eq!(curve_beta(&p, true, Norm::Max).unwrap().to_string(), "5");
+/// ```
+pub fn curve_beta(points: &[Point], closed: bool, n: Norm) -> Result<BigRational, PolygonError> {
+    if points.is_empty() {
+        return Err(PolygonError::Empty);
+    }
+    if points.len() < 2 {
+        return Err(PolygonError::TooSmall(
+            "the polygon has one point: β needs at least two".into(),
+        ));
+    }
+    check_dims(points.iter())?;
+    let mut best = BigRational::zero();
+    for w in points.windows(2) {
+        best = best.max(diff_norm(&w[0], &w[1], n));
+    }
+    if closed {
+        best = best.max(diff_norm(&points[points.len() - 1], &points[0], n));
+    }
+    Ok(best)
+}
+
+fn check_dims<'a>(mut pts: impl Iterator<Item = &'a Point>) -> Result<(), PolygonError> {
+    let Some(first) = pts.next() else {
+        return Err(PolygonError::Empty);
+    };
+    if first.is_empty() {
+        return Err(PolygonError::TooSmall(
+            "points need at least one coordinate".into(),
+        ));
+    }
+    for (i, p) in pts.enumerate() {
+        if p.len() != first.len() {
+            return Err(PolygonError::Ragged {
+                line: i + 2,
+                column: 1,
+                found: p.len(),
+                expected: first.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Theorem 4: `β_t = max_{i,j} ‖Δ^{0,t}_{i,j}‖` for a grid `p_{i,j}` (row `i`, column `j`), with
+/// `Δ^1 = p_{i+1,j} − p_{i,j}`, `Δ^2 = p_{i,j+1} − p_{i,j}` and, as printed,
+/// `Δ^3 = p_{i+1,j+1} − p_{i,j+1}`. Returns `[β1, β2, β3]`.
+///
+/// ```
+/// use subdepth_core::polygon::{parse_polygon, grid_betas, Norm, PolygonData};
+/// let PolygonData::Grid(g) = parse_polygon("0 0 0\n0 1 0\n\n1 0 0\n1 1 3").unwrap() else { panic!() };
+/// let b = grid_betas(&g, Norm::Max).unwrap();
+/// assert_eq!([b[0].to_string(), b[1].to_string(), b[2].to_string()], ["3", "3", "3"]);
+/// ```
+pub fn grid_betas(grid: &[Vec<Point>], n: Norm) -> Result<[BigRational; 3], PolygonError> {
+    if grid.is_empty() || grid[0].is_empty() {
+        return Err(PolygonError::Empty);
+    }
+    for (row, r) in grid.iter().enumerate() {
+        if r.len() != grid[0].len() {
+            return Err(PolygonError::RaggedRow {
+                line: 0,
+                row: row + 1,
+                found: r.len(),
+                expected: grid[0].len(),
+            });
+        }
+    }
+    if grid.len() < 2 || grid[0].len() < 2 {
+        return Err(PolygonError::TooSmall(
+            "a surface grid needs at least 2 rows of at least 2 points".into(),
+        ));
+    }
+    check_dims(grid.iter().flatten())?;
+    let mut b = [
+        BigRational::zero(),
+        BigRational::zero(),
+        BigRational::zero(),
+    ];
+    for i in 0..grid.len() {
+        for j in 0..grid[0].len() {
+            if i + 1 < grid.len() {
+                b[0] = b[0].clone().max(diff_norm(&grid[i][j], &grid[i + 1][j], n));
+            }
+            if j + 1 < grid[0].len() {
+                b[1] = b[1].clone().max(diff_norm(&grid[i][j], &grid[i][j + 1], n));
+            }
+            if i + 1 < grid.len() && j + 1 < grid[0].len() {
+                b[2] = b[2]
+                    .clone()
+                    .max(diff_norm(&grid[i][j + 1], &grid[i + 1][j + 1], n));
+            }
+        }
+    }
+    Ok(b)
+}
+
+/// A point as exact strings (for reports).
+pub fn point_strings(p: &Point) -> Vec<String> {
+    p.iter().map(format_exact).collect()
+}
