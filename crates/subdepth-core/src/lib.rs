@@ -52,6 +52,8 @@ pub mod polygon;
 pub mod presets;
 #[cfg(feature = "published")]
 pub mod published;
+#[cfg(feature = "published")]
+pub mod reproduce;
 pub mod request;
 pub mod scheme;
 
