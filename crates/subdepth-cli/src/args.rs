@@ -19,6 +19,10 @@ pub(crate) enum Command {
     Schemes(SchemesArgs),
     /// The constants D_k0 (eq. 15) and F_k0, G_k0 (eqs. 21-22) for k0 = 1..K.
     Constants(ConstantsArgs),
+    /// Error bounds and subdivision depth (Theorems 1-6) for tolerances ε.
+    Depth(crate::depth_cmd::DepthArgs),
+    /// Re-derive the paper's Tables 1-12 (published vs recomputed).
+    Reproduce(crate::reproduce_cmd::ReproduceArgs),
 }
 
 /// Arguments of `schemes`.

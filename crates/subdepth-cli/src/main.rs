@@ -2,7 +2,9 @@
 
 mod args;
 mod constants_cmd;
+mod depth_cmd;
 mod progress;
+mod reproduce_cmd;
 mod schemes_cmd;
 
 use std::process::ExitCode;
@@ -38,5 +40,7 @@ fn run(cli: args::Cli) -> Result<(), String> {
     match cli.command {
         args::Command::Schemes(a) => schemes_cmd::run(&a),
         args::Command::Constants(a) => constants_cmd::run(&a),
+        args::Command::Depth(a) => depth_cmd::run(&a),
+        args::Command::Reproduce(a) => reproduce_cmd::run(&a),
     }
 }

@@ -1,0 +1,95 @@
+//! `subdepth reproduce`: the paper's Tables 1-12, published beside recomputed.
+
+use clap::Args;
+use subdepth_core::reproduce::{TableReport, reproduce};
+
+/// Arguments of `reproduce`.
+#[derive(Args, Debug)]
+pub(crate) struct ReproduceArgs {
+    /// Only this table (1-12).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=12))]
+    pub(crate) table: Option<u32>,
+    /// Print one JSON object `{"tables": […]}`.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+pub(crate) fn run(a: &ReproduceArgs) -> Result<(), String> {
+    let tables = reproduce(a.table);
+    if a.json {
+        let v = serde_json::json!({ "tables": tables });
+        println!("{}", serde_json::to_string(&v).map_err(|e| e.to_string())?);
+        return Ok(());
+    }
+    for t in &tables {
+        print_table(t);
+        println!();
+    }
+    println!("Summary (✓ agrees, ✗ differs; depth tables under the best rounding rule)");
+    for t in &tables {
+        println!("Table {}: {}/{} cells", t.table, t.matched, t.cells);
+    }
+    Ok(())
+}
+
+fn mark(ok: bool) -> &'static str {
+    if ok { "✓" } else { "✗" }
+}
+
+fn print_table(t: &TableReport) {
+    println!("== Table {}: {}", t.table, t.caption);
+    if !t.constants.is_empty() {
+        println!("   published / recomputed (paper mode, agree within 1e-5)");
+        for r in &t.constants {
+            print!("   {:<22}", r.label);
+            for ((p, v), m) in r.published.iter().zip(&r.recomputed).zip(&r.matched) {
+                print!("  {p}/{:.5}{}", v.value(), mark(*m));
+            }
+            println!();
+        }
+        return;
+    }
+    let scheme = t.scheme.as_deref().unwrap_or("?");
+    println!("   scheme {scheme}, ε = {}", t.eps.join(", "));
+    for f in &t.fits {
+        println!(
+            "   rule {:<8} best {} = {} ≈ {:.5} (any in [{:.5}, {:.5}) matches as many): {}/{} cells",
+            f.rule.as_str(),
+            if t.table >= 8 { "ψ" } else { "β" },
+            f.beta,
+            f.beta.value(),
+            f.beta_range[0],
+            f.beta_range[1],
+            f.matched,
+            f.cells
+        );
+    }
+    if let Some(best) = t.fits.iter().find(|f| Some(f.rule) == t.rule) {
+        println!(
+            "   published/recomputed with the {} rule (paper mode; k = blocks of k0 steps):",
+            best.rule
+        );
+        for r in &best.rows {
+            print!("   k0={} (D={:.5})", r.k0, r.constant.value());
+            for ((p, v), m) in r.published.iter().zip(&r.recomputed).zip(&r.matched) {
+                let v = v.map_or("-".to_string(), |v| v.to_string());
+                print!("  {p}/{v}{}", mark(*m));
+            }
+            println!();
+        }
+    }
+    if let Some(s) = &t.sound {
+        println!(
+            "   sound mode, same inputs (β = {} ≈ {:.5}; refinement steps, guaranteed):",
+            s.beta,
+            s.beta.value()
+        );
+        for r in &s.rows {
+            print!("   k0={} (‖·‖={:.5})", r.k0, r.constant.value());
+            for v in &r.steps {
+                print!("  {}", v.map_or("no depth".to_string(), |v| v.to_string()));
+            }
+            println!();
+        }
+    }
+}
