@@ -23,6 +23,8 @@ pub(crate) enum Command {
     Depth(crate::depth_cmd::DepthArgs),
     /// Re-derive the paper's Tables 1-12 (published vs recomputed).
     Reproduce(crate::reproduce_cmd::ReproduceArgs),
+    /// Plot depth against ε (log axis), one line per k0, sound solid and paper dashed.
+    Plot(crate::plot_cmd::PlotArgs),
 }
 
 /// Arguments of `schemes`.

@@ -3,6 +3,7 @@
 mod args;
 mod constants_cmd;
 mod depth_cmd;
+mod plot_cmd;
 mod progress;
 mod reproduce_cmd;
 mod schemes_cmd;
@@ -42,5 +43,6 @@ fn run(cli: args::Cli) -> Result<(), String> {
         args::Command::Constants(a) => constants_cmd::run(&a),
         args::Command::Depth(a) => depth_cmd::run(&a),
         args::Command::Reproduce(a) => reproduce_cmd::run(&a),
+        args::Command::Plot(a) => plot_cmd::run(&a),
     }
 }
