@@ -54,7 +54,7 @@ impl From<NormArg> for Norm {
 pub(crate) struct DepthArgs {
     #[command(flatten)]
     pub(crate) scheme: SchemeArgs,
-    /// β = max ‖Δp_i‖ given directly (surfaces: β1 = β2 = β3), an exact expression.
+    /// β, the largest difference of consecutive control points given directly (surfaces: β1 = β2 = β3), an exact expression.
     #[arg(
         long,
         conflicts_with = "polygon",

@@ -4,9 +4,9 @@
 //! mode dashed, one colour per k0. SVG and PNG (chosen by the extension of `--out`).
 //!
 //! Fonts: plotters is built without its `ttf` feature (which needs fontconfig and freetype at
-//! build time); text is laid out with ab_glyph from a TrueType font read at run time: the file
+//! build time); text is laid out with `ab_glyph` from a TrueType font read at run time: the file
 //! named by `SUBDEPTH_FONT`, else the first `.ttf` of the usual Debian locations
-//! (`/usr/share/fonts`, DejaVu Sans or Liberation Sans preferred). Without any font the plot is
+//! (`/usr/share/fonts`, `DejaVuSans.ttf` or `LiberationSans-Regular.ttf` preferred). Without any font the plot is
 //! still drawn, without text, and a warning says so.
 
 use std::path::{Path, PathBuf};
@@ -36,7 +36,7 @@ pub(crate) enum PlotMode {
 pub(crate) struct PlotArgs {
     #[command(flatten)]
     pub(crate) scheme: SchemeArgs,
-    /// β = max ‖Δp_i‖ (surfaces: β1 = β2 = β3), an exact expression.
+    /// β, the largest difference of consecutive control points (surfaces: β1 = β2 = β3), an exact expression.
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) beta: String,
     /// The ε range LO:HI (exact expressions, 0 < LO < HI), e.g. 1e-12:1e-2.

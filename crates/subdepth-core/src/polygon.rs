@@ -210,7 +210,7 @@ pub fn sqrt_upper(x: &BigRational) -> BigRational {
     }
     // sqrt(p/q) = sqrt(p q · 4^s) / (q 2^s).
     let shift = 64 + (p.bits().max(q.bits()) as usize);
-    let m: BigInt = p * q << (2 * shift);
+    let m: BigInt = (p * q) << (2 * shift);
     let r = m.sqrt() + 1u32;
     BigRational::new(r, q << shift)
 }

@@ -244,7 +244,7 @@ fn cell_interval(ln_c: f64, ln_b: f64, k: i64, rule: Rounding) -> (Option<f64>, 
 struct DepthInputs {
     scheme: Scheme,
     surface: bool,
-    /// Paper constants D_1..D_5 (or shared-j FG).
+    /// Paper constants `D_1..D_5` (or shared-j `FG`).
     constants: Vec<BigRational>,
     /// P = factor · β: γ for curves, 1 for surfaces (ψ is fitted directly).
     factor: BigRational,

@@ -159,7 +159,7 @@ fn paper_depth_table_2_by_hand() {
 // Sound mode against refined polygons
 // ---------------------------------------------------------------------------------------------
 
-/// Rule (1) on a closed polygon of 2-D points: f^{k+1}_{2i+e} = Σ_m a_{e,m} f^k_{i+m}.
+/// Rule (1) on a closed polygon of 2-D points: `f^{k+1}_{2i+e} = Σ_m a_{e,m} f^k_{i+m}`.
 fn refine(s: &[Vec<f64>; 2], p: &[[f64; 2]]) -> Vec<[f64; 2]> {
     let n = p.len();
     let mut out = Vec::with_capacity(2 * n);
