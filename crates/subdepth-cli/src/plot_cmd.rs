@@ -292,7 +292,7 @@ where
                     .map_err(e)?;
                 if text {
                     s.label(label).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 8, y), (x + 12, y), (x + 20, y)], style)
+                        DashedPathElement::new(vec![(x, y), (x + 20, y)], 5, 3, style)
                     });
                 }
             }

@@ -33,6 +33,24 @@
 //! assert_eq!(d[0].d.to_string(), "5/8");
 //! ```
 //!
+//! # Error bounds and depth
+//!
+//! - [`bounds`]: γ (Theorem 1), η, τ, ξ and ψ (Theorem 4), and the sound surface factor.
+//! - [`polygon`]: control polygons and grids in `R^N`, their β, β1, β2, β3.
+//! - [`depth`]: Theorems 2/3 and 5/6 as printed (paper mode, k in blocks of k0 steps) and the
+//!   sound bound and depth (refinement steps), with proofs in the module docs.
+//! - [`depth_request`]: `DepthRequest` → `DepthReport`, the JSON of `subdepth depth --json`.
+//! - [`reproduce`]: the paper's Tables 1-12 recomputed, β fitted per rounding rule.
+//!
+//! ```
+//! use subdepth_core::depth_request::DepthRequest;
+//! let req: DepthRequest = serde_json::from_str(
+//!     r#"{"scheme": "dlm3", "beta": "1/30", "eps": ["1e-3"]}"#).unwrap();
+//! let rep = req.run().unwrap();
+//! assert_eq!(rep.rows[0].depths[0].steps, None);      // D_1 = 3/2: no depth from k0 = 1
+//! assert!(rep.rows[4].depths[0].steps.is_some());     // D_3 < 1: a guaranteed depth
+//! ```
+//!
 //! # Feature flags
 //!
 //! - `serde` (default): `Serialize`/`Deserialize` for results; exact values serialise as
