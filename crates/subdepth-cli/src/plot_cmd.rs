@@ -12,6 +12,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use subdepth_core::Mode;
 use subdepth_core::depth_request::{DepthReport, DepthRequest};
