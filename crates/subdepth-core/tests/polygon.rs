@@ -1,0 +1,89 @@
+//! Polygon files and β: parsing, errors with line and column, norms.
+
+use num_rational::BigRational;
+use proptest::prelude::*;
+use subdepth_core::polygon::{
+    Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_polygon, sqrt_upper,
+};
+
+fn q(n: i64, d: i64) -> BigRational {
+    BigRational::new(n.into(), d.into())
+}
+
+#[test]
+fn comments_commas_spaces_and_exact_coordinates() {
+    let text =
+        "# header\n  0, 0 ,0  # origin\n1/2 0.25 -3e-1\n# between points, not a row break\n1,1,1\n";
+    let PolygonData::Curve(p) = parse_polygon(text).unwrap() else {
+        panic!("a curve")
+    };
+    assert_eq!(p.len(), 3);
+    assert_eq!(p[1], vec![q(1, 2), q(1, 4), q(-3, 10)]);
+    // Max norm: the differences are (1/2, 1/4, 3/10) and (1/2, 3/4, 13/10).
+    assert_eq!(curve_beta(&p, false, Norm::Max).unwrap(), q(13, 10));
+    // Closed: the closing edge (−1, −1, −1) has max norm 1 < 13/10.
+    assert_eq!(curve_beta(&p, true, Norm::Max).unwrap(), q(13, 10));
+}
+
+#[test]
+fn grids_need_equal_rows() {
+    let PolygonData::Grid(g) = parse_polygon("0\n1\n2\n\n\n0\n1\n4\n").unwrap() else {
+        panic!("a grid")
+    };
+    assert_eq!(g.len(), 2);
+    let b = grid_betas(&g, Norm::Max).unwrap();
+    assert_eq!(b[0], q(2, 1)); // 4 − 2 across rows
+    assert_eq!(b[1], q(3, 1)); // 4 − 1 within row 2
+    assert_eq!(b[2], q(2, 1));
+    let e = parse_polygon("0\n1\n\n0\n").unwrap_err();
+    assert!(matches!(
+        e,
+        PolygonError::RaggedRow {
+            line: 4,
+            row: 2,
+            found: 1,
+            expected: 2
+        }
+    ));
+}
+
+#[test]
+fn errors_name_line_and_column() {
+    let e = parse_polygon("0 0\n0 1/0\n").unwrap_err().to_string();
+    assert!(e.starts_with("line 2, column 3: coordinate '1/0'"), "{e}");
+    let e = parse_polygon("1 2 3\n4 5\n").unwrap_err().to_string();
+    assert!(
+        e.starts_with("line 2, column 3: point has 2 coordinates"),
+        "{e}"
+    );
+    assert_eq!(
+        parse_polygon("# only a comment\n\n").unwrap_err(),
+        PolygonError::Empty
+    );
+    let PolygonData::Curve(one) = parse_polygon("1 1\n").unwrap() else {
+        panic!()
+    };
+    assert!(curve_beta(&one, false, Norm::Max).is_err());
+}
+
+proptest! {
+    #[test]
+    fn euclidean_bound_is_rigorous_and_tight(n in 0i64..1_000_000, d in 1i64..1_000_000) {
+        let x = q(n, d);
+        let r = sqrt_upper(&x);
+        prop_assert!(&r * &r >= x);
+        let f = (n as f64 / d as f64).sqrt();
+        prop_assert!((num_traits::ToPrimitive::to_f64(&r).unwrap() - f).abs() <= 1e-12 * (1.0 + f));
+    }
+
+    #[test]
+    fn euclidean_beta_lies_between_max_and_sqrt_n_max(
+        pts in proptest::collection::vec(proptest::collection::vec(-50i64..50, 3), 2..8)
+    ) {
+        let p: Vec<Vec<BigRational>> = pts.iter().map(|v| v.iter().map(|&x| q(x, 7)).collect()).collect();
+        let m = curve_beta(&p, false, Norm::Max).unwrap();
+        let e = curve_beta(&p, false, Norm::Euclidean).unwrap();
+        prop_assert!(e >= m);
+        prop_assert!(&e * &e <= &m * &m * q(3, 1) * q(1_000_001, 1_000_000));
+    }
+}
