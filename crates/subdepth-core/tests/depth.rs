@@ -819,3 +819,21 @@ fn report_json_has_the_issue_shape() {
     assert_eq!(rep.beta.0, q(1, 1));
     assert_eq!(rep.rounding, Some(Rounding::Ceiling));
 }
+
+#[test]
+fn depth_tables_use_the_parameters_of_their_constants_table() {
+    // Tables 5, 6 (curves) use Table 1's tension, Tables 11, 12 (surfaces) Table 7's: with the
+    // other table's tension the best fit reproduces far fewer cells.
+    let all = tables();
+    for (n, other) in [(5u32, 7u32), (6, 7), (11, 1), (12, 1)] {
+        let own = all.iter().find(|t| t.table == n).unwrap().clone();
+        let mut alt = own.clone();
+        alt.table = other; // paper_scheme(other) is then used
+        let a = subdepth_core::reproduce::reproduce_table(&own).matched;
+        let b = subdepth_core::reproduce::reproduce_table(&alt).matched;
+        assert!(
+            a >= b + 10,
+            "table {n}: own parameters {a}, table {other}'s {b}"
+        );
+    }
+}
