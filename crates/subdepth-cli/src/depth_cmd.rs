@@ -158,7 +158,8 @@ fn print_human(r: &DepthReport) {
     let what = if r.surface { "surface" } else { "curve" };
     match r.mode {
         Mode::Sound => println!(
-            "mode: sound ({what}): a guaranteed bound, γβ·Σ_(j≥n) ‖S^j‖∞ ≤ ε; depths are refinement steps"
+            "mode: sound ({what}): a guaranteed bound, {}·Σ_(j≥n) ‖S^j‖∞ ≤ ε; depths are refinement steps",
+            if r.surface { "c(β1, β2)" } else { "γβ" }
         ),
         Mode::Paper => println!(
             "mode: paper ({what}): Theorem {} as printed, rounding {}; k counts blocks of k0 steps, steps = k·k0",
