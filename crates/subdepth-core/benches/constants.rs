@@ -1,4 +1,4 @@
-//! Criterion benchmarks: D_1..D_K of every preset (sound and paper), and the K = 20 target
+//! Criterion benchmarks: `D_1..D_K` of every preset (sound and paper), and the K = 20 target
 //! for `weissman6`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
