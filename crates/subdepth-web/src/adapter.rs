@@ -1,9 +1,9 @@
 //! The seam where the depth table (issue 3) and the refinement view (issue 4) plug in.
 //!
 //! The UI asks this module only, and reads the depth report through its JSON (the shape of
-//! `subdepth depth --json`), so it never depends on the core's report types. Until the core has
-//! the `depth` and `refine` modules, [`DepthTask::start`] and [`refine`] say plainly that the
-//! feature is missing.
+//! `subdepth depth --json`), so it never depends on the core's report types. The depth table is
+//! the core's `depth_request` module; until the core has the `refine` module (issue 4),
+//! [`refine`] says plainly that the view is missing.
 
 use serde_json::Value;
 
@@ -140,31 +140,53 @@ impl DepthView {
 }
 
 /// Whether this build has the depth computation.
-pub const HAS_DEPTH: bool = false;
+pub const HAS_DEPTH: bool = true;
 
 /// Whether this build has the refinement view.
 pub const HAS_REFINE: bool = false;
 
-/// A depth computation in progress (sliced like the constants walk).
+/// A depth computation in progress (sliced like the constants walk): the core's `DepthJob`.
 pub struct DepthTask {
-    _private: (),
+    job: Option<subdepth_core::depth_request::DepthJob>,
+    fraction: f64,
 }
 
 impl DepthTask {
     /// Validates a request in the JSON shape of `subdepth depth --json`'s input and prepares
     /// the computation.
-    pub fn start(_request: &Value) -> Result<Self, String> {
-        Err("the depth table is not in this build yet (subdepth-core has no depth module)".into())
+    pub fn start(request: &Value) -> Result<Self, String> {
+        let req: subdepth_core::depth_request::DepthRequest =
+            serde_json::from_value(request.clone()).map_err(|e| format!("bad request: {e}"))?;
+        let job = req.start().map_err(|e| e.to_string())?;
+        Ok(DepthTask {
+            job: Some(job),
+            fraction: 0.0,
+        })
     }
 
     /// Advances by at most `budget` class nodes; `Some` when finished.
-    pub fn step(&mut self, _budget: u64) -> Option<Result<DepthView, String>> {
-        Some(Err("no depth module".into()))
+    pub fn step(&mut self, budget: u64) -> Option<Result<DepthView, String>> {
+        use subdepth_core::convolution::JobStatus;
+        let job = self.job.as_mut()?;
+        match job.step(budget) {
+            JobStatus::Running { fraction } => {
+                self.fraction = fraction;
+                None
+            }
+            JobStatus::Done => {
+                let job = self.job.take()?;
+                Some(job.finish().map_err(|e| e.to_string()).and_then(|report| {
+                    let text = serde_json::to_string(&report).map_err(|e| e.to_string())?;
+                    let json = serde_json::to_value(&report).map_err(|e| e.to_string())?;
+                    DepthView::from_json(json, text)
+                }))
+            }
+        }
     }
 
     /// Fraction done (0..1).
     pub fn fraction(&self) -> f64 {
-        0.0
+        self.fraction
     }
 }
 
@@ -218,6 +240,19 @@ mod tests {
         assert_eq!(v.rows[0].depths[0].steps, Some(6));
         assert_eq!(v.rows[0].depths[1].k, None);
         assert!(DepthView::from_json(serde_json::json!({}), String::new()).is_err());
+    }
+
+    #[test]
+    fn depth_is_the_cli_json() {
+        let req = r#"{"scheme": "chaikin", "beta": "0.097", "eps": ["0.0008"], "k0": 2, "mode": "paper"}"#;
+        let out = depth_json(req);
+        let direct = serde_json::from_str::<subdepth_core::depth_request::DepthRequest>(req)
+            .unwrap()
+            .run()
+            .unwrap();
+        assert_eq!(out, serde_json::to_string(&direct).unwrap());
+        let v: Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["rows"][0]["depths"][0]["k"], 6);
     }
 
     #[test]

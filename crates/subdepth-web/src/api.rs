@@ -52,7 +52,9 @@ pub struct ShownState {
     pub request: Option<ConstantsRequest>,
     /// The constants table, exactly as [`constants_json`] would return it.
     pub constants: Option<ConstantsReport>,
-    /// The depth table (issue 3's `DepthReport` JSON), when available.
+    /// The request behind the depth table (the input of `subdepth depth --json`).
+    pub depth_request: Option<serde_json::Value>,
+    /// The depth table, in the shape of `subdepth depth --json`, once computed.
     pub depth: Option<serde_json::Value>,
     /// The error shown instead of the depth table, if any.
     pub depth_error: Option<String>,
@@ -65,6 +67,9 @@ pub struct ShownState {
     pub slice_ms_p90: f64,
     /// How many frames computed.
     pub slices: usize,
+    /// The longest depth-report assembly in milliseconds: `DepthJob::finish`, one call of the
+    /// core that the page cannot slice (not counted in the slices above).
+    pub depth_finish_ms_max: f64,
 }
 
 thread_local! {

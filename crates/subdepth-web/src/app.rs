@@ -98,8 +98,14 @@ impl DepthState {
         }
     }
 
-    /// Advances by about `budget` of wall time; true while running.
-    fn advance(&mut self, budget: web_time::Duration, chunk: &mut u64) -> bool {
+    /// Advances by about `budget` of wall time; true while running. `finish` gets the time of
+    /// the last step, which assembles the report in one call of the core, when it happens.
+    fn advance(
+        &mut self,
+        budget: web_time::Duration,
+        chunk: &mut u64,
+        finish: &mut web_time::Duration,
+    ) -> bool {
         let DepthState::Running(task) = self else {
             return false;
         };
@@ -107,6 +113,7 @@ impl DepthState {
         loop {
             let t = web_time::Instant::now();
             if let Some(done) = task.step(*chunk) {
+                *finish += t.elapsed();
                 *self = match done {
                     Ok(v) => DepthState::Done(Box::new(v)),
                     Err(e) => DepthState::Failed(e),
@@ -160,6 +167,8 @@ pub struct CalcApp {
     max_slice: web_time::Duration,
     /// Every computing slice of the current computation, in ms.
     slices: Vec<f32>,
+    /// The longest depth-report assembly (one unsliced call of the core).
+    max_finish: web_time::Duration,
     /// The subdivision view's centre and span, kept while dragging.
     view_box: Option<[f64; 3]>,
     /// The last refinement and what it was for.
@@ -205,6 +214,7 @@ impl CalcApp {
             view_box: None,
             max_slice: web_time::Duration::ZERO,
             slices: Vec::new(),
+            max_finish: web_time::Duration::ZERO,
             refined: None,
         }
     }
@@ -271,18 +281,21 @@ impl CalcApp {
         let t0 = web_time::Instant::now();
         let was_running = self.shown_running();
         let mut running = self.computation.advance(FRAME_BUDGET);
+        let mut finish = web_time::Duration::ZERO;
         if !running {
             let left = FRAME_BUDGET.saturating_sub(t0.elapsed());
-            running = self.depth.advance(left, &mut self.chunk);
+            running = self.depth.advance(left, &mut self.chunk, &mut finish);
         }
         if !running {
             let left = FRAME_BUDGET.saturating_sub(t0.elapsed());
-            running = self.other.advance(left, &mut self.chunk);
+            running = self.other.advance(left, &mut self.chunk, &mut finish);
         }
-        let took = t0.elapsed();
+        // The walks are sliced here; the depth report's assembly is one call of the core.
+        let took = t0.elapsed().saturating_sub(finish);
         if was_running || running {
             self.max_slice = self.max_slice.max(took);
             self.slices.push(took.as_secs_f32() * 1e3);
+            self.max_finish = self.max_finish.max(finish);
         }
         if was_running && !self.shown_running() {
             self.publish();
@@ -312,6 +325,7 @@ impl CalcApp {
             status,
             request: self.request.clone(),
             constants: self.report().cloned(),
+            depth_request: self.depth_req.clone(),
             depth: self.depth.view().map(|v| v.json.clone()),
             depth_error: match &self.depth {
                 DepthState::Failed(e) => Some(e.clone()),
@@ -325,6 +339,7 @@ impl CalcApp {
                 v.get(v.len() * 9 / 10).copied().unwrap_or(0.0) as f64
             },
             slices: self.slices.len(),
+            depth_finish_ms_max: self.max_finish.as_secs_f64() * 1e3,
         });
     }
 
