@@ -941,12 +941,11 @@ impl CalcApp {
             }
             return Some(plot::Figure {
                 title: format!(
-                    "Depth against ε ({} mode{})",
-                    view.mode,
+                    "Depth against ε ({})",
                     if self.other.view().is_some() {
-                        " and the other, dashed = paper"
+                        "solid: sound mode, dashed: paper mode".to_string()
                     } else {
-                        ""
+                        format!("{} mode", view.mode)
                     }
                 ),
                 x_label: "ε (log scale)".into(),
@@ -984,6 +983,7 @@ impl CalcApp {
                 label: format!("{name} ({mode})"),
                 points,
                 dashed: report.mode == Mode::Paper,
+                color: 0,
             }],
         })
     }
@@ -1023,6 +1023,7 @@ fn depth_series(view: &DepthView) -> Vec<plot::Series> {
                 })
                 .collect(),
             dashed: view.mode == "paper",
+            color: r.k0.saturating_sub(1),
         })
         .collect()
 }

@@ -17,6 +17,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Dashed (paper mode) or solid (sound mode).
     pub dashed: bool,
+    /// Colour index (the same k0 gets the same colour in both modes).
+    pub color: usize,
 }
 
 /// What a figure shows.
@@ -105,6 +107,20 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> std::ops::Range<f64> {
     }
 }
 
+/// A tick label: `1e-5` on a log axis, a short decimal otherwise.
+fn tick(v: f64, log: bool) -> String {
+    if log {
+        let e = v.log10().round();
+        if (v.log10() - e).abs() < 1e-6 {
+            return format!("1e{e}");
+        }
+        return format!("{v:.0e}");
+    }
+    let s = format!("{v:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
+}
+
 /// Draws `fig` on any plotters drawing area.
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -140,9 +156,11 @@ pub fn draw<DB: DrawingBackend>(
                 .light_line_style(pal.background)
                 .x_labels(6)
                 .y_labels(6)
+                .x_label_formatter(&|v: &f64| tick(*v, fig.log_x))
+                .y_label_formatter(&|v: &f64| tick(*v, fig.log_y))
                 .draw()?;
-            for (i, s) in fig.series.iter().enumerate() {
-                let color = LINE_COLORS[i % LINE_COLORS.len()];
+            for s in &fig.series {
+                let color = LINE_COLORS[s.color % LINE_COLORS.len()];
                 let data: Vec<(f64, f64)> = s
                     .points
                     .iter()
@@ -477,6 +495,7 @@ mod tests {
                 label: "D_k0 (sound)".into(),
                 points: vec![(1.0, 0.5), (2.0, 0.25), (3.0, 0.125)],
                 dashed: false,
+                color: 0,
             }],
         }
     }
@@ -487,6 +506,8 @@ mod tests {
         assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(200)]);
         assert!(svg.contains("D_k0 (sound)"));
         assert!(svg.contains("<polyline") || svg.contains("<path"));
+        assert_eq!(tick(1e-5, true), "1e-5");
+        assert_eq!(tick(2.5, false), "2.5");
         let mut f = fig();
         f.series.clear();
         assert!(to_svg(&f, (320, 200)).starts_with("<svg"));
