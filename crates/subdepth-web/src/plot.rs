@@ -173,11 +173,13 @@ pub fn draw<DB: DrawingBackend>(
                 } else {
                     chart.draw_series(LineSeries::new(data.clone(), style))?
                 };
+                // A dashed line's legend entry is dashed too: two short strokes with a gap.
+                let gap = if s.dashed { 4 } else { 0 };
                 anno.label(s.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new(
-                        vec![(x, y), (x + 16, y)],
-                        ShapeStyle::from(color).stroke_width(2),
-                    )
+                    let st = ShapeStyle::from(color).stroke_width(2);
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8 - gap / 2, 0)], st)
+                        + PathElement::new(vec![(8 + gap / 2, 0), (16, 0)], st)
                 });
                 chart.draw_series(data.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
             }
