@@ -44,11 +44,16 @@ pub mod convolution;
 pub mod difference;
 pub mod exact;
 pub mod expr;
+pub mod measure;
+pub mod polygon_file;
 pub mod presets;
 #[cfg(feature = "published")]
 pub mod published;
+pub mod refine;
 pub mod request;
 pub mod scheme;
+pub mod verify;
+pub mod worst_case;
 
 pub use constants::{Constants, Mode};
 pub use exact::Exact;

@@ -1,0 +1,558 @@
+//! Rule (1) on real polygons and its tensor product (5) on real grids, exactly or in `f64`.
+//!
+//! # Parametrisation
+//!
+//! As in Theorem 1, the vertex `f^k_i` of level `k` sits at parameter `i / 2^k`, and `F^k` is
+//! the piecewise-linear polygon through the vertices (the bilinear interpolant for grids).
+//!
+//! - **Closed** (periodic) polygons of `n` points: indices are taken mod `n · 2^k`; level `k`
+//!   has `n · 2^k` points and `f^{k+1}_{2i+e} = Σ_m a_{e,m} f^k_{(i+m) mod n_k}`.
+//! - **Open** polygons: level `k+1` keeps only the points whose whole stencil exists:
+//!   `f^{k+1}_{2i+e}` for `0 ≤ i ≤ n_k − 1 − t`, so `n_{k+1} = 2 (n_k − t)`. Indices are *not*
+//!   shifted: `f^{k+1}_{2i}` keeps parameter `2i / 2^{k+1} = i / 2^k`, so the `t` points lost per
+//!   level are lost at the right end, and the parameter domain of level `k` is
+//!   `[0, (n_k − 1) / 2^k]` (nested for `t ≥ 1`).
+//!
+//! Grids (eq. 5) use the same conventions in each direction: `f^k_{i,j}` at `(i, j) / 2^k`.
+//!
+//! # Norms
+//!
+//! Points live in `R^N`; every norm here is the max over points of the max over coordinates
+//! (`‖·‖∞` of `R^N` as well as over the index), so Theorem 1 applies coordinate by coordinate.
+//!
+//! # Size
+//!
+//! Every request is refused (with [`RefineError::TooManyPoints`]) before any work if a level
+//! would hold more than [`MAX_POINTS`] points (grid nodes count as points).
+
+use std::fmt::Debug;
+
+use num_rational::BigRational;
+use num_traits::{Signed, Zero};
+
+use crate::exact::{Exact, to_f64};
+use crate::scheme::Scheme;
+
+/// The largest number of points (or grid nodes) one level may hold: `2^20`.
+pub const MAX_POINTS: usize = 1 << 20;
+
+/// A number the refinement runs on: exact [`BigRational`] or `f64` (for drawing).
+///
+/// One implementation of rule (1), eq. (5) and the measurements serves both.
+pub trait Coord: Clone + PartialOrd + Debug + Signed {
+    /// How a value of this type appears in a serialised report ([`Exact`] or `f64`).
+    type Report: Clone + Debug + PartialEq;
+    /// The coefficient `q` (a mask entry) in this type.
+    fn from_rational(q: &BigRational) -> Self;
+    /// The value for a report.
+    fn report(&self) -> Self::Report;
+}
+
+impl Coord for BigRational {
+    type Report = Exact;
+    fn from_rational(q: &BigRational) -> Self {
+        q.clone()
+    }
+    fn report(&self) -> Exact {
+        Exact(self.clone())
+    }
+}
+
+impl Coord for f64 {
+    type Report = f64;
+    fn from_rational(q: &BigRational) -> Self {
+        to_f64(q)
+    }
+    fn report(&self) -> f64 {
+        *self
+    }
+}
+
+/// Why a refinement was refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RefineError {
+    /// No points.
+    #[error("the polygon has no points")]
+    Empty,
+    /// Points of dimension 0.
+    #[error("points need at least one coordinate")]
+    NoCoordinates,
+    /// A point whose dimension differs from the first point's.
+    #[error("point {index} has {dim} coordinates but point 0 has {expected}")]
+    Ragged {
+        /// 0-based index of the point (row-major for grids).
+        index: usize,
+        /// Its number of coordinates.
+        dim: usize,
+        /// The first point's.
+        expected: usize,
+    },
+    /// A level would exceed [`MAX_POINTS`].
+    #[error(
+        "level {level} would hold {points} points, above the cap of {cap} (2^20): ask for fewer levels or a smaller polygon"
+    )]
+    TooManyPoints {
+        /// The first level too large.
+        level: usize,
+        /// Its number of points (saturating).
+        points: usize,
+        /// [`MAX_POINTS`].
+        cap: usize,
+    },
+    /// An open polygon too short for the stencil (`t + 1` points are needed per step).
+    #[error(
+        "an open polygon of {points} points at level {level} is too short for one more step: rule (1) needs t + 1 = {needed} consecutive points"
+    )]
+    TooShort {
+        /// The level that could not be refined.
+        level: usize,
+        /// Its number of points (in the direction that ran out, for grids).
+        points: usize,
+        /// `t + 1`.
+        needed: usize,
+    },
+    /// A grid whose row count times column count does not match its data.
+    #[error("a grid of {rows} x {cols} nodes needs {expected} points, got {got}")]
+    GridShape {
+        /// Rows.
+        rows: usize,
+        /// Columns.
+        cols: usize,
+        /// `rows · cols`.
+        expected: usize,
+        /// Points given.
+        got: usize,
+    },
+}
+
+/// A control polygon `f^k_i` (eq. 1): points in `R^N`, open or closed (periodic).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polygon<T> {
+    /// The points `f^k_0, f^k_1, …`, each with `N` coordinates.
+    pub points: Vec<Vec<T>>,
+    /// Periodic (`f_{i+n} = f_i`) or open.
+    pub closed: bool,
+}
+
+/// The two rules of eq. (1) converted once into `T`.
+#[derive(Clone, Debug)]
+struct Rules<T> {
+    a: [Vec<T>; 2],
+    t: usize,
+}
+
+impl<T: Coord> Rules<T> {
+    fn new(s: &Scheme) -> Self {
+        let conv = |r: &[BigRational]| r.iter().map(T::from_rational).collect();
+        Rules {
+            a: [conv(s.a0()), conv(s.a1())],
+            t: s.t(),
+        }
+    }
+}
+
+fn check_points<T>(points: &[Vec<T>]) -> Result<usize, RefineError> {
+    let first = points.first().ok_or(RefineError::Empty)?;
+    let dim = first.len();
+    if dim == 0 {
+        return Err(RefineError::NoCoordinates);
+    }
+    for (index, p) in points.iter().enumerate() {
+        if p.len() != dim {
+            return Err(RefineError::Ragged {
+                index,
+                dim: p.len(),
+                expected: dim,
+            });
+        }
+    }
+    Ok(dim)
+}
+
+/// The number of points of the next level: `2n` closed, `2(n − t)` open (`None` if too short).
+fn next_count(n: usize, t: usize, closed: bool) -> Option<usize> {
+    if closed {
+        Some(2 * n)
+    } else if n > t {
+        Some(2 * (n - t))
+    } else {
+        None
+    }
+}
+
+/// Point counts of levels `0..=levels` (one direction), checked against the cap and the stencil.
+fn level_counts(
+    n0: usize,
+    other: usize,
+    t: usize,
+    closed: bool,
+    levels: usize,
+) -> Result<Vec<usize>, RefineError> {
+    let mut counts = vec![n0];
+    let mut n = n0;
+    for level in 1..=levels {
+        n = next_count(n, t, closed).ok_or(RefineError::TooShort {
+            level: level - 1,
+            points: n,
+            needed: t + 1,
+        })?;
+        let total = n.saturating_mul(other);
+        if total > MAX_POINTS {
+            return Err(RefineError::TooManyPoints {
+                level,
+                points: total,
+                cap: MAX_POINTS,
+            });
+        }
+        counts.push(n);
+    }
+    Ok(counts)
+}
+
+/// One application of rule (1) along a sequence of `n` points given by `get(i)`.
+fn refine_seq<'a, T: Coord + 'a>(
+    rules: &Rules<T>,
+    n: usize,
+    closed: bool,
+    dim: usize,
+    get: impl Fn(usize) -> &'a [T],
+) -> Vec<Vec<T>> {
+    let t = rules.t;
+    let m = next_count(n, t, closed).expect("checked by level_counts") / 2;
+    let mut out = Vec::with_capacity(2 * m);
+    for i in 0..m {
+        for rule in &rules.a {
+            let mut p = vec![T::zero(); dim];
+            for (mm, a) in rule.iter().enumerate() {
+                if a.is_zero() {
+                    continue;
+                }
+                for (x, y) in p.iter_mut().zip(get((i + mm) % n)) {
+                    *x = x.clone() + a.clone() * y.clone();
+                }
+            }
+            out.push(p);
+        }
+    }
+    out
+}
+
+impl<T: Coord> Polygon<T> {
+    /// A polygon, checking that every point has the same positive number of coordinates.
+    pub fn new(points: Vec<Vec<T>>, closed: bool) -> Result<Self, RefineError> {
+        check_points(&points)?;
+        Ok(Polygon { points, closed })
+    }
+
+    /// `N`, the number of coordinates of each point.
+    pub fn dim(&self) -> usize {
+        self.points.first().map_or(0, Vec::len)
+    }
+
+    /// `‖Δf^k‖∞ = max_i ‖f_{i+1} − f_i‖∞` (the wrap-around edge included when closed).
+    pub fn diff_norm(&self) -> T {
+        let n = self.points.len();
+        let edges = if self.closed { n } else { n.saturating_sub(1) };
+        let mut best = T::zero();
+        for i in 0..edges {
+            let d = dist(&self.points[(i + 1) % n], &self.points[i]);
+            if d > best {
+                best = d;
+            }
+        }
+        best
+    }
+}
+
+/// `‖p − q‖∞` in `R^N`.
+fn dist<T: Coord>(p: &[T], q: &[T]) -> T {
+    let mut best = T::zero();
+    for (x, y) in p.iter().zip(q) {
+        let d = (x.clone() - y.clone()).abs();
+        if d > best {
+            best = d;
+        }
+    }
+    best
+}
+
+/// Eq. (1), one step: `f^{k+1}_{2i+e} = Σ_{m=0}^{t} a_{e,m} f^k_{i+m}`.
+///
+/// Closed polygons double their point count; open ones keep `2 (n − t)` points (see the module
+/// docs for their parameters).
+///
+/// ```
+/// use subdepth_core::{presets::preset, refine::{Polygon, refine_step}};
+/// let chaikin = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// let p = Polygon::new(vec![vec![0.0], vec![4.0], vec![8.0]], false).unwrap();
+/// let q = refine_step(&chaikin, &p).unwrap();
+/// assert_eq!(q.points, vec![vec![1.0], vec![3.0], vec![5.0], vec![7.0]]);
+/// ```
+pub fn refine_step<T: Coord>(s: &Scheme, p: &Polygon<T>) -> Result<Polygon<T>, RefineError> {
+    Ok(refine(s, p, 1)?.pop().expect("two levels"))
+}
+
+/// Eq. (1), `levels` steps: the polygons of levels `0..=levels` (level 0 is `p` itself).
+///
+/// Refused before any work if a level would exceed [`MAX_POINTS`] or an open polygon runs out of
+/// points.
+///
+/// ```
+/// use subdepth_core::{presets::preset, refine::{Polygon, refine}};
+/// use num_rational::BigRational;
+/// let dlm3 = preset("dlm3").unwrap().scheme::<&str>(&[]).unwrap();
+/// let q = |n: i64| vec![BigRational::from_integer(n.into())];
+/// let square = Polygon::new(vec![q(0), q(1), q(0), q(1)], true).unwrap();
+/// let levels = refine(&dlm3, &square, 3).unwrap();
+/// assert_eq!(levels[3].points.len(), 32);
+/// ```
+pub fn refine<T: Coord>(
+    s: &Scheme,
+    p: &Polygon<T>,
+    levels: usize,
+) -> Result<Vec<Polygon<T>>, RefineError> {
+    let dim = check_points(&p.points)?;
+    level_counts(p.points.len(), 1, s.t(), p.closed, levels)?;
+    let rules = Rules::<T>::new(s);
+    let mut out = vec![p.clone()];
+    for _ in 0..levels {
+        let cur = out.last().expect("level 0");
+        let pts = &cur.points;
+        let next = refine_seq(&rules, pts.len(), p.closed, dim, |i| &pts[i]);
+        out.push(Polygon {
+            points: next,
+            closed: p.closed,
+        });
+    }
+    Ok(out)
+}
+
+/// Eq. (1) in `f64` for drawing: the points of levels `0..=levels`, each a list of points.
+///
+/// This never fails: levels that cannot be computed (an open polygon that ran out of points, a
+/// level above [`MAX_POINTS`], or invalid input such as ragged points) are left out, so the
+/// result may hold fewer than `levels + 1` levels (none for invalid input). Use
+/// [`try_refine_f64`] to learn why.
+///
+/// ```
+/// use subdepth_core::{presets::preset, refine::refine_f64};
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// let tri = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0]];
+/// let levels = refine_f64(&s, &tri, true, 2);
+/// assert_eq!(levels.iter().map(Vec::len).collect::<Vec<_>>(), [3, 6, 12]);
+/// assert_eq!(levels[1][0], vec![0.25, 0.0]);
+/// ```
+pub fn refine_f64(
+    scheme: &Scheme,
+    points: &[Vec<f64>],
+    closed: bool,
+    levels: usize,
+) -> Vec<Vec<Vec<f64>>> {
+    let Ok(p) = Polygon::new(points.to_vec(), closed) else {
+        return Vec::new();
+    };
+    // The deepest level that fits.
+    let mut l = levels;
+    loop {
+        match refine(scheme, &p, l) {
+            Ok(v) => return v.into_iter().map(|q| q.points).collect(),
+            Err(_) if l > 0 => l -= 1,
+            Err(_) => return Vec::new(),
+        }
+    }
+}
+
+/// [`refine_f64`] with the reason when some level cannot be computed.
+pub fn try_refine_f64(
+    scheme: &Scheme,
+    points: &[Vec<f64>],
+    closed: bool,
+    levels: usize,
+) -> Result<Vec<Vec<Vec<f64>>>, RefineError> {
+    let p = Polygon::new(points.to_vec(), closed)?;
+    Ok(refine(scheme, &p, levels)?
+        .into_iter()
+        .map(|q| q.points)
+        .collect())
+}
+
+/// A grid `f^k_{i,j}` of points in `R^N` (eq. 5), row-major: node `(i, j)` is
+/// `points[i * cols + j]`; `i` is the first direction (rule index `p` in eq. 5), `j` the second.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid<T> {
+    /// Number of nodes in the first direction (`i`).
+    pub rows: usize,
+    /// Number of nodes in the second direction (`j`).
+    pub cols: usize,
+    /// The nodes, row-major.
+    pub points: Vec<Vec<T>>,
+    /// Periodic in both directions (a torus) or open in both.
+    pub closed: bool,
+}
+
+impl<T: Coord> Grid<T> {
+    /// A grid, checking its shape and that every node has the same positive dimension.
+    pub fn new(
+        rows: usize,
+        cols: usize,
+        points: Vec<Vec<T>>,
+        closed: bool,
+    ) -> Result<Self, RefineError> {
+        if rows.checked_mul(cols) != Some(points.len()) {
+            return Err(RefineError::GridShape {
+                rows,
+                cols,
+                expected: rows.saturating_mul(cols),
+                got: points.len(),
+            });
+        }
+        check_points(&points)?;
+        Ok(Grid {
+            rows,
+            cols,
+            points,
+            closed,
+        })
+    }
+
+    /// Node `(i, j)`.
+    pub fn at(&self, i: usize, j: usize) -> &[T] {
+        &self.points[i * self.cols + j]
+    }
+
+    /// The differences of Theorem 4, `[‖Δ^1‖∞, ‖Δ^2‖∞, ‖Δ^3‖∞]`:
+    /// `Δ^1_{i,j} = f_{i+1,j} − f_{i,j}`, `Δ^2_{i,j} = f_{i,j+1} − f_{i,j}`,
+    /// `Δ^3_{i,j} = f_{i+1,j+1} − f_{i,j+1}` (wrapping when closed).
+    pub fn diff_norms(&self) -> [T; 3] {
+        let (r, c) = (self.rows, self.cols);
+        let (ri, cj) = if self.closed {
+            (r, c)
+        } else {
+            (r.saturating_sub(1), c.saturating_sub(1))
+        };
+        let mut out = [T::zero(), T::zero(), T::zero()];
+        let mut upd = |k: usize, d: T| {
+            if d > out[k] {
+                out[k] = d;
+            }
+        };
+        for i in 0..r {
+            for j in 0..c {
+                if i < ri {
+                    upd(0, dist(self.at((i + 1) % r, j), self.at(i, j)));
+                }
+                if j < cj {
+                    upd(1, dist(self.at(i, (j + 1) % c), self.at(i, j)));
+                }
+                if i < ri && j < cj {
+                    let j1 = (j + 1) % c;
+                    upd(2, dist(self.at((i + 1) % r, j1), self.at(i, j1)));
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Eq. (5), `levels` steps: the grids of levels `0..=levels`.
+///
+/// Eq. (5) is `f^{k+1}_{2i+e1, 2j+e2} = Σ_p Σ_q a_{e1,p} a_{e2,q} f^k_{i+p, j+q}`; its double
+/// sum factorises, so each step applies rule (1) along `i` (for every `j`) and then along `j`:
+/// the same numbers, `O(t)` instead of `O(t²)` work per node.
+///
+/// ```
+/// use subdepth_core::{presets::preset, refine::{Grid, refine_grid}};
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// let g = Grid::new(2, 2, vec![vec![0.0], vec![0.0], vec![0.0], vec![4.0]], false).unwrap();
+/// let l = refine_grid(&s, &g, 1).unwrap();
+/// assert_eq!((l[1].rows, l[1].cols), (2, 2));
+/// assert_eq!(l[1].at(0, 0), [0.25]); // (3/4, 1/4) ⊗ (3/4, 1/4) picks 1/16 of 4
+/// ```
+pub fn refine_grid<T: Coord>(
+    s: &Scheme,
+    g: &Grid<T>,
+    levels: usize,
+) -> Result<Vec<Grid<T>>, RefineError> {
+    let dim = check_points(&g.points)?;
+    let t = s.t();
+    let rows = level_counts(g.rows, 1, t, g.closed, levels)?;
+    let cols = level_counts(g.cols, 1, t, g.closed, levels)?;
+    for (level, (r, c)) in rows.iter().zip(&cols).enumerate() {
+        let total = r.saturating_mul(*c);
+        if total > MAX_POINTS {
+            return Err(RefineError::TooManyPoints {
+                level,
+                points: total,
+                cap: MAX_POINTS,
+            });
+        }
+    }
+    let rules = Rules::<T>::new(s);
+    let mut out = vec![g.clone()];
+    for _ in 0..levels {
+        let cur = out.last().expect("level 0");
+        let (r, c) = (cur.rows, cur.cols);
+        // Along i, column by column: half[i2][j].
+        let mut half: Vec<Vec<Vec<T>>> = Vec::with_capacity(c);
+        for j in 0..c {
+            half.push(refine_seq(&rules, r, g.closed, dim, |i| cur.at(i, j)));
+        }
+        let r2 = half.first().map_or(0, Vec::len);
+        // Along j, row by row.
+        let mut points = Vec::new();
+        for i in 0..r2 {
+            let row = refine_seq(&rules, c, g.closed, dim, |j| &half[j][i]);
+            points.extend(row);
+        }
+        let c2 = points.len() / r2.max(1);
+        out.push(Grid {
+            rows: r2,
+            cols: c2,
+            points,
+            closed: g.closed,
+        });
+    }
+    Ok(out)
+}
+
+/// Theorem 1's `γ = max(Σ_{j<t} |ã_{0,j}|, Σ_{j<t} |ã_{1,j}|)` with `ã_{0,j} = Σ_{i>j} a_{0,i}`,
+/// `ã_{1,0} = Σ_{i≥1} a_{1,i} − 1/2`, `ã_{1,j} = Σ_{i>j} a_{1,i}` (`j ≥ 1`).
+///
+/// It is the exact constant of `‖F^{k+1} − F^k‖∞ ≤ γ ‖Δf^k‖∞` for the parametrisation of the
+/// module docs: `f^{k+1}_{2i} − f^k_i = Σ_j ã_{0,j} Δf^k_{i+j}` and
+/// `f^{k+1}_{2i+1} − (f^k_i + f^k_{i+1})/2 = Σ_j ã_{1,j} Δf^k_{i+j}`.
+///
+/// ```
+/// use subdepth_core::{presets::preset, refine::gamma};
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// assert_eq!(gamma(&s).to_string(), "1/4");
+/// ```
+pub fn gamma(s: &Scheme) -> BigRational {
+    let t = s.t();
+    let half = BigRational::new(1.into(), 2.into());
+    let mut best = BigRational::zero();
+    for e in 0..2 {
+        let a = s.rule(e);
+        let mut sum = BigRational::zero();
+        for j in 0..t {
+            let mut tail: BigRational = a[j + 1..].iter().sum();
+            if e == 1 && j == 0 {
+                tail -= &half;
+            }
+            sum += tail.abs();
+        }
+        if sum > best {
+            best = sum;
+        }
+    }
+    best
+}
+
+/// `max_e Σ_m |a_{e,m}|`: the norm `‖S_a‖∞` of rule (1) itself.
+pub fn rule_norm(s: &Scheme) -> BigRational {
+    (0..2)
+        .map(|e| s.rule(e).iter().map(|x| x.abs()).sum::<BigRational>())
+        .max()
+        .expect("two rules")
+}
