@@ -334,6 +334,42 @@ pub fn measure_surface<T: Coord>(s: &Scheme, levels: &[Grid<T>]) -> Measurements
     assemble("surface", g, surface_tail_factor(s), closed, rows)
 }
 
+/// `‖F^∞ − F^k‖∞` enclosed from the deepest level `L` of `levels` alone:
+/// `[‖F^L − F^k‖∞ − tail, ‖F^L − F^k‖∞ + tail]` (the lower end clamped at 0 and only for closed
+/// polygons, see the module docs), or `None` without a sound tail bound. Cheaper than
+/// [`measure_curve`] when only one level matters.
+///
+/// ```
+/// use subdepth_core::{presets::preset, refine::{Polygon, refine}, measure::limit_interval};
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// let p = Polygon::new(vec![vec![0.0], vec![1.0], vec![0.0], vec![1.0]], true).unwrap();
+/// let (lo, hi) = limit_interval(&s, &refine(&s, &p, 8).unwrap(), 2).unwrap();
+/// assert!(0.0 < lo.unwrap() && lo.unwrap() <= hi);
+/// ```
+pub fn limit_interval<T: Coord>(
+    s: &Scheme,
+    levels: &[Polygon<T>],
+    k: usize,
+) -> Option<(Option<T::Report>, T::Report)> {
+    let deepest = levels.len().checked_sub(1)?;
+    if k > deepest {
+        return None;
+    }
+    let (_, _, f) = curve_tail_factor(s)?;
+    let g = T::from_rational(&gamma(s));
+    let tail = g * levels[deepest].diff_norm() * T::from_rational(&f);
+    let deep = if k == deepest {
+        T::zero()
+    } else {
+        curve_distance(&levels[k], &levels[deepest], deepest - k)
+    };
+    let lower = levels[0].closed.then(|| {
+        let l = deep.clone() - tail.clone();
+        if l < T::zero() { T::zero() } else { l }.report()
+    });
+    Some((lower, (deep + tail).report()))
+}
+
 /// Refines in `f64` and measures: the one call the web page's teaching view needs.
 ///
 /// ```
