@@ -391,12 +391,9 @@ pub fn measure_f64(
     Ok(measure_curve(scheme, &l))
 }
 
-impl<T: Coord> Measurements<T> {
+impl<V: PartialOrd> Measurements<V> {
     /// The levels whose measured step exceeds Theorem 1's bound (should be none).
-    pub fn theorem1_violations(&self) -> Vec<usize>
-    where
-        T: PartialOrd,
-    {
+    pub fn theorem1_violations(&self) -> Vec<usize> {
         self.levels
             .iter()
             .filter(|l| l.step_norm.as_ref().is_some_and(|s| *s > l.step_bound))

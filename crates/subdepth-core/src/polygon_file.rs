@@ -100,10 +100,7 @@ pub fn parse_polygon(text: &str) -> Result<Vec<Vec<BigRational>>, PolygonFileErr
         }
         if let Some(first) = points.first() {
             if coords.len() != first.len() {
-                let column = columns
-                    .get(first.len())
-                    .copied()
-                    .unwrap_or(chars.len() + 1);
+                let column = columns.get(first.len()).copied().unwrap_or(chars.len() + 1);
                 return Err(PolygonFileError::Dimension {
                     line,
                     column,
