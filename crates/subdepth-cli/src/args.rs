@@ -19,6 +19,10 @@ pub(crate) enum Command {
     Schemes(SchemesArgs),
     /// The constants D_k0 (eq. 15) and F_k0, G_k0 (eqs. 21-22) for k0 = 1..K.
     Constants(ConstantsArgs),
+    /// Check the paper's constants against worst-case polygons refined for real (issue 4).
+    Verify(crate::verify_cmd::VerifyArgs),
+    /// Refine a polygon from a file with rule (1); points per level as csv, json or svg.
+    Refine(crate::refine_cmd::RefineArgs),
 }
 
 /// Arguments of `schemes`.

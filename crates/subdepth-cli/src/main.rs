@@ -3,7 +3,9 @@
 mod args;
 mod constants_cmd;
 mod progress;
+mod refine_cmd;
 mod schemes_cmd;
+mod verify_cmd;
 
 use std::process::ExitCode;
 
@@ -38,5 +40,7 @@ fn run(cli: args::Cli) -> Result<(), String> {
     match cli.command {
         args::Command::Schemes(a) => schemes_cmd::run(&a),
         args::Command::Constants(a) => constants_cmd::run(&a),
+        args::Command::Verify(a) => verify_cmd::run(&a),
+        args::Command::Refine(a) => refine_cmd::run(&a),
     }
 }

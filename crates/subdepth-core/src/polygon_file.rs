@@ -120,16 +120,40 @@ pub fn parse_polygon(text: &str) -> Result<Vec<Vec<BigRational>>, PolygonFileErr
     Ok(points)
 }
 
-/// One coordinate: an exact expression (`-3/4`, `0.154`), else a float literal (`1e-3`), read
-/// exactly from its binary value.
-fn parse_coordinate(token: &str) -> Result<BigRational, String> {
+/// A number as an exact rational: an exact expression (`-3/4`, `0.154`, `1/2 + 1/3`) or a
+/// decimal in scientific notation (`2.4e-11`, read exactly as `24/10^12`).
+///
+/// ```
+/// use subdepth_core::polygon_file::parse_number;
+/// assert_eq!(parse_number("2.4e-11").unwrap().to_string(), "3/125000000000");
+/// assert_eq!(parse_number("-3/4").unwrap().to_string(), "-3/4");
+/// assert_eq!(parse_number("1E3").unwrap().to_string(), "1000");
+/// assert!(parse_number("1e").is_err());
+/// ```
+pub fn parse_number(token: &str) -> Result<BigRational, String> {
     match parse_value(token) {
         Ok(v) => Ok(v),
-        Err(e) => match token.parse::<f64>() {
-            Ok(x) if x.is_finite() => BigRational::from_float(x).ok_or_else(|| e.to_string()),
-            _ => Err(e.to_string()),
-        },
+        Err(e) => {
+            let t = token.trim();
+            if let Some(pos) = t.find(['e', 'E']) {
+                let (m, x) = (&t[..pos], &t[pos + 1..]);
+                if let (Ok(m), Ok(x)) = (parse_value(m), x.parse::<i32>()) {
+                    if x.unsigned_abs() <= 4000 {
+                        let p = BigRational::from_integer(num_traits::pow(
+                            num_bigint::BigInt::from(10),
+                            x.unsigned_abs() as usize,
+                        ));
+                        return Ok(if x >= 0 { m * p } else { m / p });
+                    }
+                }
+            }
+            Err(e.to_string())
+        }
     }
+}
+
+fn parse_coordinate(token: &str) -> Result<BigRational, String> {
+    parse_number(token)
 }
 
 /// Writes exact points as polygon-file text, after `#`-prefixed comment lines.

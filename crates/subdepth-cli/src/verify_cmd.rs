@@ -1,0 +1,240 @@
+//! `subdepth verify`: the paper's constants against worst-case polygons refined for real.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use num_rational::BigRational;
+use subdepth_core::polygon_file::{parse_number, write_polygon};
+use subdepth_core::request::SchemeInfo;
+use subdepth_core::verify::{DepthCheck, DepthReading, VerifyReport, verify};
+use subdepth_core::worst_case::worst_polygon;
+
+use crate::args::SchemeArgs;
+
+/// Arguments of `verify`.
+#[derive(Args, Debug)]
+pub(crate) struct VerifyArgs {
+    #[command(flatten)]
+    pub(crate) scheme: SchemeArgs,
+    /// Largest k0: every k0 = 1..K is checked (default 5, as the paper).
+    #[arg(long = "k0", value_name = "K", default_value_t = 5)]
+    pub(crate) k0: usize,
+    /// Also check the surface constants (Table 7) with rank-one fields and eq. (5).
+    #[arg(long)]
+    pub(crate) surface: bool,
+    /// Print one JSON object: {"curve": [...], "surface": [...], ...}.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Write the worst-case polygon (the proof) to FILE: of the first k0 whose paper constant is
+    /// not an upper bound, else of the largest k0.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) emit_polygon: Option<PathBuf>,
+    /// Check the depth claims for this β = ||Δf^0|| (exact: 1/10, 0.1, 1e-1).
+    #[arg(long, value_name = "B", requires = "eps", allow_hyphen_values = true)]
+    pub(crate) beta: Option<String>,
+    /// The tolerance ε of the depth check (exact: 2.4e-11).
+    #[arg(long, value_name = "E", requires = "beta", allow_hyphen_values = true)]
+    pub(crate) eps: Option<String>,
+}
+
+#[derive(serde::Serialize)]
+struct Output<'a> {
+    scheme: &'a SchemeInfo,
+    #[serde(flatten)]
+    report: &'a VerifyReport,
+}
+
+fn number(name: &str, text: &str) -> Result<BigRational, String> {
+    parse_number(text).map_err(|e| format!("--{name} '{text}': {e}"))
+}
+
+pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
+    let (s, info) = a.scheme.spec()?.resolve().map_err(|e| e.to_string())?;
+    let be = match (&a.beta, &a.eps) {
+        (Some(b), Some(e)) => Some((number("beta", b)?, number("eps", e)?)),
+        _ => None,
+    };
+    let report =
+        verify(&s, a.k0, a.surface, be.as_ref().map(|(b, e)| (b, e))).map_err(|e| e.to_string())?;
+
+    let mut emitted = None;
+    if let Some(path) = &a.emit_polygon {
+        let k0 = report
+            .curve
+            .iter()
+            .find(|c| !c.paper_is_bound)
+            .map_or(a.k0, |c| c.k0);
+        let w = worst_polygon(&s, k0).map_err(|e| e.to_string())?;
+        let name = info.name.clone().unwrap_or_else(|| {
+            format!(
+                "--a0 '{}' --a1 '{}'",
+                info.a0.join(", "),
+                info.a1.join(", ")
+            )
+        });
+        let row = &report.curve[k0 - 1];
+        let comments = [
+            format!("worst-case closed polygon for {name}, k0 = {k0} (subdepth verify)"),
+            format!(
+                "its differences are the signs of residue class {} of the {k0}-fold true difference mask (eq-7 d)",
+                w.differences.residue
+            ),
+            format!(
+                "refined {k0} times with rule (1): ||Δf^{k0}|| / ||Δf^0|| = {} (sound D_{k0}); the paper's D_{k0} = {}",
+                row.attained, row.paper
+            ),
+            format!(
+                "the maximum sits at the level-{k0} difference J = {} (f_{{J+1}} - f_J)",
+                w.differences.index
+            ),
+            format!(
+                "check: subdepth refine {} --polygon FILE --levels {k0} --closed --format json",
+                info.name
+                    .as_ref()
+                    .map_or(name.clone(), |n| format!("--scheme {n}"))
+            ),
+        ];
+        let refs: Vec<&str> = comments.iter().map(String::as_str).collect();
+        std::fs::write(path, write_polygon(&w.polygon.points, &refs))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        emitted = Some((path.clone(), k0));
+    }
+
+    if a.json {
+        let out = Output {
+            scheme: &info,
+            report: &report,
+        };
+        println!(
+            "{}",
+            serde_json::to_string(&out).map_err(|e| e.to_string())?
+        );
+        return Ok(());
+    }
+    print_human(&info, &report);
+    if let Some((p, k0)) = emitted {
+        println!();
+        println!(
+            "wrote the worst-case polygon of k0 = {k0} to {} (a closed polygon; refine it with --closed)",
+            p.display()
+        );
+    }
+    Ok(())
+}
+
+fn print_human(info: &SchemeInfo, r: &VerifyReport) {
+    match &info.name {
+        Some(n) => println!("scheme: {n}"),
+        None => println!("scheme: hand-typed"),
+    }
+    for (k, v) in &info.params {
+        println!("  {k} = {v}");
+    }
+    println!("  a0 = ({})", info.a0.join(", "));
+    println!("  a1 = ({})", info.a1.join(", "));
+    println!();
+    println!("Curves: the worst-case closed polygon refined k0 times with rule (1), exactly");
+    println!(
+        "{:>4}  {:>10}  {:>10}  {:>10}  {:<8}  attained exactly",
+        "k0", "paper D", "sound D", "attained", "bound?"
+    );
+    for c in &r.curve {
+        println!(
+            "{:>4}  {:>10.5}  {:>10.5}  {:>10.5}  {:<8}  {}",
+            c.k0,
+            c.paper.value(),
+            c.sound.value(),
+            c.attained.value(),
+            if c.paper_is_bound { "yes" } else { "NO" },
+            c.attained
+        );
+    }
+    let bad: Vec<_> = r.curve.iter().filter(|c| !c.paper_is_bound).collect();
+    if bad.is_empty() {
+        println!(
+            "Every paper-mode D_k0 for k0 <= {} is at least the ratio a real polygon attains.",
+            r.curve.len()
+        );
+    } else {
+        let ks: Vec<String> = bad.iter().map(|c| format!("D_{}", c.k0)).collect();
+        println!(
+            "Not upper bounds: the paper's {} (use --emit-polygon FILE for the proof).",
+            ks.join(", ")
+        );
+        for c in bad {
+            println!("  {}", c.statement());
+        }
+    }
+    if !r.surface.is_empty() {
+        println!();
+        println!("Surfaces: the rank-one field g_i v_j refined k0 times with eq. (5), exactly");
+        println!(
+            "{:>4}  {:>10}  {:>10}  {:>10}  {:<8}  {:<8}  attained exactly",
+            "k0", "paper FG", "sound F·G", "attained", "bound?", "method"
+        );
+        for c in &r.surface {
+            println!(
+                "{:>4}  {:>10.5}  {:>10.5}  {:>10.5}  {:<8}  {:<8}  {}",
+                c.k0,
+                c.paper.value(),
+                c.sound.value(),
+                c.attained.value(),
+                if c.paper_is_bound { "yes" } else { "NO" },
+                c.method,
+                c.attained
+            );
+        }
+        let bad: Vec<_> = r.surface.iter().filter(|c| !c.paper_is_bound).collect();
+        if bad.is_empty() {
+            println!("Every paper-mode surface constant checked is at least the attained ratio.");
+        } else {
+            for c in bad {
+                println!("  {}", c.statement());
+            }
+        }
+    }
+    if let Some(d) = &r.depth {
+        println!();
+        print_depth(d);
+    }
+}
+
+fn reading(r: &Option<DepthReading>) -> String {
+    match r {
+        None => "-".into(),
+        Some(r) => {
+            let range = match (&r.error_lower, &r.error_upper) {
+                (Some(l), Some(u)) => format!(" error in [{:.3e}, {:.3e}]", l.value(), u.value()),
+                (None, Some(u)) => format!(" error <= {:.3e}", u.value()),
+                _ => String::new(),
+            };
+            format!("{} steps: {}{range}", r.steps, r.verdict)
+        }
+    }
+}
+
+fn print_depth(d: &DepthCheck) {
+    println!(
+        "Depth claims (Theorem 3) for beta = {} and eps = {} (gamma = {}), measured on the worst-case polygon with ||Δf^0|| = beta:",
+        d.beta, d.eps, d.gamma
+    );
+    for row in &d.rows {
+        println!("  k0 = {}:", row.k0);
+        match row.paper_depth {
+            Some(k) => {
+                println!("    paper depth k = {k}");
+                println!("      read as steps:  {}", reading(&row.paper_as_steps));
+                println!("      read as blocks: {}", reading(&row.paper_as_blocks));
+            }
+            None => println!("    paper depth: none (paper D_k0 >= 1)"),
+        }
+        match row.sound_depth {
+            Some(k) => println!("    sound depth {k}: {}", reading(&row.sound)),
+            None => println!("    sound depth: none (sound D_k0 >= 1)"),
+        }
+    }
+    println!(
+        "  refuted = the polygon's distance to its limit provably exceeds eps; holds = provably within eps;"
+    );
+    println!("  not measured = the polygon would exceed the point cap at that depth.");
+}
