@@ -17,7 +17,7 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// List the preset schemes, their rules and equations.
     Schemes(SchemesArgs),
-    /// The constants D_k0 (eq. 15) and F_k0, G_k0 (eqs. 21-22) for k0 = 1..K.
+    /// The constants `D_k0` (eq. 15) and `F_k0`, `G_k0` (eqs. 21-22) for k0 = 1..K.
     Constants(ConstantsArgs),
     /// Check the paper's constants against worst-case polygons refined for real (issue 4).
     Verify(crate::verify_cmd::VerifyArgs),

@@ -46,7 +46,7 @@ fn print_human(r: &ConstantsReport) {
     println!("mode: {how}");
     println!();
     println!("Curves (Lemma 1, eq. 15) [{} mode]", r.mode);
-    println!("{:>4}  {:>12}  {}", "k0", "D_k0", "exact");
+    println!("{:>4}  {:>12}  exact", "k0", "D_k0");
     for c in &r.curve {
         println!("{:>4}  {:>12.5}  {}", c.k0, c.d.value(), c.d);
     }
@@ -60,8 +60,8 @@ fn print_human(r: &ConstantsReport) {
     println!();
     println!("Surfaces (Lemma 2, eqs. 21-22) [{} mode]", r.mode);
     println!(
-        "{:>4}  {:>10}  {:>10}  {:>10}  {}",
-        "k0", "F_k0", "G_k0", "FG", "FG exact"
+        "{:>4}  {:>10}  {:>10}  {:>10}  FG exact",
+        "k0", "F_k0", "G_k0", "FG"
     );
     for c in &r.surface {
         println!(

@@ -735,14 +735,14 @@ mod tests {
             let mut v = exact_visitor(&mut best, false);
             while !w.run(1000, &mut v) {}
         }
-        let mut job = NormsJob::new(&[mask.clone()], 8);
+        let mut job = NormsJob::new(std::slice::from_ref(&mask), 8);
         // Force the float stage.
         let fm: Vec<Vec<f64>> = vec![mask.iter().map(crate::exact::to_f64).collect()];
         job.stage = Stage::Float(Walk::new(fm, 8), vec![vec![Candidates::default(); 1]; 8]);
         while job.step(777) != JobStatus::Done {}
         let res = job.result().unwrap();
         for (k, b) in best.iter().enumerate() {
-            let (n, _) = b.sup[0].clone().unwrap();
+            let (n, _) = b.sup[0].unwrap();
             assert_eq!(res[k].sup[0], ratio(BigInt::from(n), &m.denom, k + 1));
         }
     }

@@ -211,23 +211,41 @@ fn grid_distance<T: Coord>(coarse: &Grid<T>, fine: &Grid<T>, sh: usize) -> T {
     best
 }
 
+/// One level's raw numbers: points, diff norm, the three surface diffs, step, bound, to-deepest.
+struct Row<T> {
+    points: usize,
+    diff: T,
+    diffs: Vec<T>,
+    step: Option<T>,
+    bound: T,
+    deep: T,
+}
+
 fn assemble<T: Coord>(
     kind: &'static str,
     gamma: T,
     factor: Option<(usize, BigRational, BigRational)>,
     closed: bool,
-    rows: Vec<(usize, T, Vec<T>, Option<T>, T, T)>,
+    rows: Vec<Row<T>>,
 ) -> Measurements<T::Report> {
     let deepest = rows.len() - 1;
     let tail = factor.map(|(k0, c, f)| {
         let f = T::from_rational(&f);
-        let tail = rows[deepest].4.clone() * f.clone();
+        let tail = rows[deepest].bound.clone() * f.clone();
         (k0, T::from_rational(&c), f, tail)
     });
     let levels = rows
         .into_iter()
         .enumerate()
-        .map(|(level, (points, diff, diffs, step, bound, deep))| {
+        .map(|(level, r)| {
+            let Row {
+                points,
+                diff,
+                diffs,
+                step,
+                bound,
+                deep,
+            } = r;
             let upper = tail.as_ref().map(|t| (deep.clone() + t.3.clone()).report());
             let lower = tail.as_ref().filter(|_| closed).map(|t| {
                 let l = deep.clone() - t.3.clone();
@@ -295,7 +313,14 @@ pub fn measure_curve<T: Coord>(s: &Scheme, levels: &[Polygon<T>]) -> Measurement
                 curve_distance(p, &levels[deepest], deepest - k)
             };
             let bound = g.clone() * diff.clone();
-            (p.points.len(), diff, Vec::new(), step, bound, deep)
+            Row {
+                points: p.points.len(),
+                diff,
+                diffs: Vec::new(),
+                step,
+                bound,
+                deep,
+            }
         })
         .collect();
     assemble("curve", g, curve_tail_factor(s), closed, rows)
@@ -328,7 +353,14 @@ pub fn measure_surface<T: Coord>(s: &Scheme, levels: &[Grid<T>]) -> Measurements
             let b1 = a.clone() * diffs[0].clone() + diffs[1].clone();
             let b2 = diffs[0].clone() + a.clone() * diffs[1].clone();
             let bound = g.clone() * if b1 < b2 { b1 } else { b2 };
-            (p.points.len(), diff, diffs.to_vec(), step, bound, deep)
+            Row {
+                points: p.points.len(),
+                diff,
+                diffs: diffs.to_vec(),
+                step,
+                bound,
+                deep,
+            }
         })
         .collect();
     assemble("surface", g, surface_tail_factor(s), closed, rows)

@@ -137,8 +137,10 @@ pub fn parse_number(token: &str) -> Result<BigRational, String> {
             let t = token.trim();
             if let Some(pos) = t.find(['e', 'E']) {
                 let (m, x) = (&t[..pos], &t[pos + 1..]);
-                if let (Ok(m), Ok(x)) = (parse_value(m), x.parse::<i32>()) {
-                    if x.unsigned_abs() <= 4000 {
+                if let (Ok(m), Ok(x)) = (parse_value(m), x.parse::<i32>())
+                    && x.unsigned_abs() <= 4000
+                {
+                    {
                         let p = BigRational::from_integer(num_traits::pow(
                             num_bigint::BigInt::from(10),
                             x.unsigned_abs() as usize,

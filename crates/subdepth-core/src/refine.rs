@@ -493,18 +493,17 @@ pub fn refine_grid<T: Coord>(
     for _ in 0..levels {
         let cur = out.last().expect("level 0");
         let (r, c) = (cur.rows, cur.cols);
-        // Along i, column by column: half[i2][j].
+        // Along i, column by column: half[j][i2].
         let mut half: Vec<Vec<Vec<T>>> = Vec::with_capacity(c);
         for j in 0..c {
             half.push(refine_seq(&rules, r, g.closed, dim, |i| cur.at(i, j)));
         }
         let r2 = half.first().map_or(0, Vec::len);
         // Along j, row by row.
-        let mut points = Vec::new();
-        for i in 0..r2 {
-            let row = refine_seq(&rules, c, g.closed, dim, |j| &half[j][i]);
-            points.extend(row);
-        }
+        let half = &half;
+        let points: Vec<Vec<T>> = (0..r2)
+            .flat_map(|i| refine_seq(&rules, c, g.closed, dim, move |j| &half[j][i]))
+            .collect();
         let c2 = points.len() / r2.max(1);
         out.push(Grid {
             rows: r2,
