@@ -35,6 +35,10 @@ pub(crate) struct VerifyArgs {
     /// The tolerance ε of the depth check (exact: 2.4e-11).
     #[arg(long, value_name = "E", requires = "beta", allow_hyphen_values = true)]
     pub(crate) eps: Option<String>,
+    /// The depth check refines the polygon to at most N points (exact; at most 2^20). Larger
+    /// values give tighter error enclosures and take longer.
+    #[arg(long, value_name = "N", default_value_t = subdepth_core::verify::MAX_DEPTH_POINTS)]
+    pub(crate) depth_points: usize,
 }
 
 #[derive(serde::Serialize)]
@@ -54,8 +58,14 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
         (Some(b), Some(e)) => Some((number("beta", b)?, number("eps", e)?)),
         _ => None,
     };
-    let report =
-        verify(&s, a.k0, a.surface, be.as_ref().map(|(b, e)| (b, e))).map_err(|e| e.to_string())?;
+    let report = verify(
+        &s,
+        a.k0,
+        a.surface,
+        be.as_ref().map(|(b, e)| (b, e)),
+        a.depth_points,
+    )
+    .map_err(|e| e.to_string())?;
 
     let mut emitted = None;
     if let Some(path) = &a.emit_polygon {
@@ -236,5 +246,7 @@ fn print_depth(d: &DepthCheck) {
     println!(
         "  refuted = the polygon's distance to its limit provably exceeds eps; holds = provably within eps;"
     );
-    println!("  not measured = the polygon would exceed the point cap at that depth.");
+    println!(
+        "  not measured = the polygon would exceed the point cap (--depth-points) at that depth."
+    );
 }

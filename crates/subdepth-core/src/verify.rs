@@ -26,11 +26,13 @@ use crate::worst_case::{scaled, worst_field, worst_polygon};
 /// sum factorises on `g_i v_j`).
 pub const MAX_GRID_NODES: usize = 1 << 16;
 
-/// Polygons refined for the depth check hold at most this many points at their deepest level.
+/// By default, polygons refined for the depth check hold at most this many points at their
+/// deepest level (exact arithmetic; [`check_depth_capped`] takes another cap, at most
+/// [`crate::refine::MAX_POINTS`]).
 pub const MAX_DEPTH_POINTS: usize = 1 << 13;
 
 /// The depth check refines at most this many levels past the depth it measures.
-pub const DEPTH_EXTRA_LEVELS: u64 = 6;
+pub const DEPTH_EXTRA_LEVELS: u64 = 10;
 
 /// Why a verification was refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -288,12 +290,14 @@ pub struct VerifyReport {
     pub depth: Option<DepthCheck>,
 }
 
-/// Runs the curve check, the surface check (with `surface`) and the depth check (with `β`, `ε`).
+/// Runs the curve check, the surface check (with `surface`) and the depth check (with `β`, `ε`,
+/// on polygons of at most `depth_points` points, see [`check_depth_capped`]).
 pub fn verify(
     s: &Scheme,
     k_max: usize,
     surface: bool,
     beta_eps: Option<(&BigRational, &BigRational)>,
+    depth_points: usize,
 ) -> Result<VerifyReport, VerifyError> {
     check_k0(k_max)?;
     let curve = verify_curves(s, k_max)?;
@@ -303,7 +307,7 @@ pub fn verify(
         Vec::new()
     };
     let depth = match beta_eps {
-        Some((b, e)) => Some(check_depth(s, k_max, b, e)?),
+        Some((b, e)) => Some(check_depth_capped(s, k_max, b, e, depth_points)?),
         None => None,
     };
     Ok(VerifyReport {
@@ -330,6 +334,8 @@ pub struct VerifyRequest {
     pub beta: Option<String>,
     /// `ε` for the depth check.
     pub eps: Option<String>,
+    /// The depth check's point cap (default [`MAX_DEPTH_POINTS`]).
+    pub depth_points: Option<usize>,
 }
 
 /// The result of a [`VerifyRequest`]: the scheme and the [`VerifyReport`] side by side
@@ -374,7 +380,8 @@ impl VerifyRequest {
             }
         };
         let k0 = self.k0.unwrap_or(crate::request::DEFAULT_K0);
-        let report = verify(&s, k0, self.surface, be.as_ref().map(|(b, e)| (b, e)))
+        let cap = self.depth_points.unwrap_or(MAX_DEPTH_POINTS);
+        let report = verify(&s, k0, self.surface, be.as_ref().map(|(b, e)| (b, e)), cap)
             .map_err(|e| RequestError::Invalid(e.to_string()))?;
         Ok(VerifyOutput { scheme, report })
     }
@@ -494,15 +501,11 @@ fn measure_reading(
     p: &Polygon<BigRational>,
     steps: u64,
     eps: &BigRational,
+    cap: usize,
 ) -> DepthReading {
     let n0 = p.points.len();
     // The deepest level that fits under the cap, at most DEPTH_EXTRA_LEVELS past `steps`.
-    let fits = |l: u64| {
-        l < 40
-            && n0
-                .checked_shl(l as u32)
-                .is_some_and(|n| n <= MAX_DEPTH_POINTS)
-    };
+    let fits = |l: u64| l < 40 && n0.checked_shl(l as u32).is_some_and(|n| n <= cap);
     let not_measured = DepthReading {
         steps,
         deepest: None,
@@ -558,6 +561,19 @@ pub fn check_depth(
     beta: &BigRational,
     eps: &BigRational,
 ) -> Result<DepthCheck, VerifyError> {
+    check_depth_capped(s, k_max, beta, eps, MAX_DEPTH_POINTS)
+}
+
+/// [`check_depth`] with polygons of up to `max_points` points (capped at
+/// [`crate::refine::MAX_POINTS`]): deeper levels give tighter enclosures, at a cost.
+pub fn check_depth_capped(
+    s: &Scheme,
+    k_max: usize,
+    beta: &BigRational,
+    eps: &BigRational,
+    max_points: usize,
+) -> Result<DepthCheck, VerifyError> {
+    let cap = max_points.min(crate::refine::MAX_POINTS);
     if !beta.is_positive() {
         return Err(VerifyError::NotPositive("beta"));
     }
@@ -580,10 +596,10 @@ pub fn check_depth(
         rows.push(DepthRow {
             k0,
             paper_depth: pd,
-            paper_as_steps: pd.map(|n| measure_reading(s, &poly, n, eps)),
-            paper_as_blocks: pd.map(|n| measure_reading(s, &poly, n * k0 as u64, eps)),
+            paper_as_steps: pd.map(|n| measure_reading(s, &poly, n, eps, cap)),
+            paper_as_blocks: pd.map(|n| measure_reading(s, &poly, n * k0 as u64, eps, cap)),
             sound_depth: sd,
-            sound: sd.map(|n| measure_reading(s, &poly, n, eps)),
+            sound: sd.map(|n| measure_reading(s, &poly, n, eps, cap)),
         });
     }
     Ok(DepthCheck {
