@@ -175,3 +175,25 @@ fn depth_claims_for_table_2() {
     assert_eq!(row["paper_as_steps"]["verdict"], "refuted");
     assert!(row["sound_depth"].as_u64().unwrap() > 30);
 }
+
+#[test]
+fn verify_accepts_hand_typed_rules() {
+    let (code, out, err) = run(&[
+        "verify",
+        "--a0",
+        "0, 1/2, 1/2",
+        "--a1",
+        "1/8, 3/4, 1/8",
+        "--k0",
+        "4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("scheme: hand-typed"));
+    assert!(out.contains("Not upper bounds: the paper's D_4"), "{out}");
+    let (code, _, err) = run(&["verify", "--scheme", "dlm3", "--k0", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: k0 must be between 1 and"), "{err}");
+    let (code, _, err) = run(&["verify", "--scheme", "dlm3", "--beta", "0.1", "--eps", "-1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("eps must be positive"), "{err}");
+}

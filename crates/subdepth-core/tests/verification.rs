@@ -273,3 +273,54 @@ proptest! {
         prop_assert!(m.theorem1_violations().is_empty(), "{:?}", m.levels);
     }
 }
+
+#[test]
+fn table7_is_not_a_bound_for_the_interpolating_rows_either() {
+    // Table 7's parameters: dlg4 w = 3/40, weissman6 w = 3/400; k0 = 2 printed 0.43741, 0.45218.
+    for (name, printed) in [("dlg4", 0.43741), ("weissman6", 0.45218)] {
+        let s = preset(name).unwrap().paper_scheme(7);
+        let rows = verify_surfaces(&s, 2).unwrap();
+        assert!((rows[1].paper.value() - printed).abs() < 2e-5, "{name}");
+        assert!(!rows[1].paper_is_bound && rows[1].sound_attained, "{name}");
+        assert!(rows[0].paper_is_bound, "{name}: k0 = 1 agrees");
+    }
+}
+
+#[test]
+fn table1_constants_of_the_symmetric_schemes_are_bounds() {
+    // Only the 3-point row of Table 1 fails; the symmetric schemes' eq-4 and eq-7 norms agree.
+    for name in ["chaikin", "dfh4", "dlg4", "weissman6"] {
+        let s = preset(name).unwrap().paper_scheme(1);
+        for r in verify_curves(&s, 5).unwrap() {
+            assert!(r.paper_is_bound, "{name} k0 = {}", r.k0);
+            assert!(r.sound_attained, "{name} k0 = {}", r.k0);
+        }
+    }
+}
+
+#[test]
+fn sound_depth_is_never_refuted() {
+    use subdepth_core::verify::check_depth;
+    for name in ["chaikin", "dfh4", "bspline3"] {
+        let s = scheme(name);
+        let c = check_depth(&s, 2, &q(1, 10), &q(1, 100)).unwrap();
+        for row in &c.rows {
+            if let Some(r) = &row.sound {
+                assert_ne!(r.verdict, "refuted", "{name} k0 = {}", row.k0);
+                if let Some(u) = &r.error_upper {
+                    // The enclosure is consistent.
+                    let l = r.error_lower.clone().unwrap();
+                    assert!(l <= *u);
+                }
+            }
+        }
+    }
+    // And Table 2's reading of the 2-point scheme's depth as single steps is refuted.
+    let s = scheme("chaikin");
+    let c = check_depth(&s, 5, &q(1, 10), &q(24, 1_000_000_000_000)).unwrap();
+    assert_eq!(c.rows[4].paper_depth, Some(6));
+    assert_eq!(
+        c.rows[4].paper_as_steps.as_ref().unwrap().verdict,
+        "refuted"
+    );
+}
