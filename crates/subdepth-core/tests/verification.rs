@@ -324,3 +324,36 @@ fn sound_depth_is_never_refuted() {
         "refuted"
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    /// The sound depth printed by `verify --beta --eps` is never refuted by a random polygon:
+    /// at that depth the proven lower end of ‖F^∞ − F^n‖ never exceeds ε.
+    #[test]
+    fn sound_depth_holds_on_random_polygons(
+        s in prop_oneof![preset_scheme(), random_scheme()],
+        pts in random_polygon(1),
+        tenths in 1i64..=5,
+    ) {
+        use subdepth_core::verify::sound_depth;
+        let sound: Vec<BigRational> = curve_constants(&s, Mode::Sound, 4)
+            .unwrap()
+            .into_iter()
+            .map(|c| c.d.0)
+            .collect();
+        let k0 = sound.iter().position(|d| *d < BigRational::one());
+        prop_assume!(k0.is_some());
+        let p = Polygon::new(pts, true).unwrap();
+        let beta = p.diff_norm();
+        prop_assume!(beta.is_positive());
+        let eps = &beta * q(tenths, 10);
+        let n = sound_depth(&gamma(&s), &sound[..=k0.unwrap()], &beta, &eps).unwrap() as usize;
+        let deepest = n + 4;
+        prop_assume!(deepest < 20 && p.points.len() << deepest <= 1 << 13);
+        let levels = refine(&s, &p, deepest).unwrap();
+        if let Some((Some(lo), _)) = limit_interval(&s, &levels, n) {
+            prop_assert!(lo.0 <= eps, "depth {n}: error ≥ {} > ε = {}", lo, eps);
+        }
+    }
+}
