@@ -423,6 +423,30 @@ pub fn measure_f64(
     Ok(measure_curve(scheme, &l))
 }
 
+/// Eq. (5) in `f64` and measured: the surface twin of [`measure_f64`] (`points` row-major,
+/// `rows × cols` nodes).
+///
+/// ```
+/// use subdepth_core::{presets::preset, measure::measure_grid_f64};
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// let pts: Vec<Vec<f64>> = (0..16).map(|k| vec![(k % 3) as f64]).collect();
+/// let m = measure_grid_f64(&s, 4, 4, &pts, true, 3).unwrap();
+/// assert_eq!(m.kind, "surface");
+/// assert!(m.theorem1_violations().is_empty());
+/// ```
+pub fn measure_grid_f64(
+    scheme: &Scheme,
+    rows: usize,
+    cols: usize,
+    points: &[Vec<f64>],
+    closed: bool,
+    levels: usize,
+) -> Result<Measurements<f64>, crate::refine::RefineError> {
+    let g = Grid::new(rows, cols, points.to_vec(), closed)?;
+    let l = crate::refine::refine_grid(scheme, &g, levels)?;
+    Ok(measure_surface(scheme, &l))
+}
+
 impl<V: PartialOrd> Measurements<V> {
     /// The levels whose measured step exceeds Theorem 1's bound (should be none).
     pub fn theorem1_violations(&self) -> Vec<usize> {

@@ -593,13 +593,23 @@ pub fn check_depth_capped(
         let poly = scaled(&w.polygon, beta);
         let pd = paper_depth_inline(&g, &p.d.0, beta, eps);
         let sd = sound_depth(&g, &sound[..=i], beta, eps);
+        // Readings of equal depth are measured once.
+        let mut seen: Vec<DepthReading> = Vec::new();
+        let mut read = |n: u64| {
+            if let Some(r) = seen.iter().find(|r| r.steps == n) {
+                return r.clone();
+            }
+            let r = measure_reading(s, &poly, n, eps, cap);
+            seen.push(r.clone());
+            r
+        };
         rows.push(DepthRow {
             k0,
             paper_depth: pd,
-            paper_as_steps: pd.map(|n| measure_reading(s, &poly, n, eps, cap)),
-            paper_as_blocks: pd.map(|n| measure_reading(s, &poly, n * k0 as u64, eps, cap)),
+            paper_as_steps: pd.map(&mut read),
+            paper_as_blocks: pd.map(|n| read(n * k0 as u64)),
             sound_depth: sd,
-            sound: sd.map(|n| measure_reading(s, &poly, n, eps, cap)),
+            sound: sd.map(&mut read),
         });
     }
     Ok(DepthCheck {
