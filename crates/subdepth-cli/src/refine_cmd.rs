@@ -214,7 +214,18 @@ fn svg(levels: &[Polygon<f64>], closed: bool) -> Result<String, String> {
         let w = (b - a).abs().max(1e-9) * 0.05;
         (a - w, b + w)
     };
-    let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
+    let ((mut x0, mut x1), (mut y0, mut y1)) = (pad(x0, x1), pad(y0, y1));
+    if dim >= 2 {
+        // Same scale on both axes (the plot area is 760 x 560).
+        let (w, h) = (x1 - x0, y1 - y0);
+        if w / 760.0 > h / 560.0 {
+            let grow = (w * 560.0 / 760.0 - h) / 2.0;
+            (y0, y1) = (y0 - grow, y1 + grow);
+        } else {
+            let grow = (h * 760.0 / 560.0 - w) / 2.0;
+            (x0, x1) = (x0 - grow, x1 + grow);
+        }
+    }
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (800, 600)).into_drawing_area();
