@@ -137,7 +137,13 @@ pub fn surface_tail_factor(s: &Scheme) -> Option<(usize, BigRational, BigRationa
 
 /// Linear-interpolation weights of the level-`k` polygon (`n` points) at the level-`k+sh`
 /// vertex `big`: one or two `(index, weight)` pairs, or `None` outside an open polygon.
-fn weights<T: Coord>(big: usize, sh: usize, n: usize, closed: bool) -> Option<Vec<(usize, T)>> {
+fn weights<T: Coord>(
+    big: usize,
+    sh: usize,
+    n: usize,
+    closed: bool,
+    fracs: &[(T, T)],
+) -> Option<Vec<(usize, T)>> {
     let i = big >> sh;
     let m = big & ((1usize << sh) - 1);
     if m == 0 {
@@ -152,15 +158,27 @@ fn weights<T: Coord>(big: usize, sh: usize, n: usize, closed: bool) -> Option<Ve
         }
         (i, i + 1)
     };
-    let x = T::from_rational(&BigRational::new(BigInt::from(m), BigInt::from(1u64) << sh));
-    Some(vec![(i0, T::one() - x.clone()), (i1, x)])
+    let (x, one_minus_x) = &fracs[m];
+    Some(vec![(i0, one_minus_x.clone()), (i1, x.clone())])
 }
 
-fn max_dist_to<T: Coord>(target: &[T], terms: impl Iterator<Item = (T, Vec<T>)>) -> T {
+/// `(m / 2^sh, 1 − m / 2^sh)` for `m = 0..2^sh`, built by exact dyadic steps.
+fn frac_table<T: Coord>(sh: usize) -> Vec<(T, T)> {
+    let step = T::from_rational(&BigRational::new(BigInt::from(1), BigInt::from(1u64) << sh));
+    let mut x = T::zero();
+    let mut out = Vec::with_capacity(1 << sh);
+    for _ in 0..(1usize << sh) {
+        out.push((x.clone(), T::one() - x.clone()));
+        x = x + step.clone();
+    }
+    out
+}
+
+fn max_dist_to<'a, T: Coord + 'a>(target: &[T], terms: impl Iterator<Item = (T, &'a [T])>) -> T {
     let mut v = vec![T::zero(); target.len()];
     for (w, p) in terms {
         for (x, y) in v.iter_mut().zip(p) {
-            *x = x.clone() + w.clone() * y;
+            *x = x.clone() + w.clone() * y.clone();
         }
     }
     let mut best = T::zero();
@@ -176,10 +194,14 @@ fn max_dist_to<T: Coord>(target: &[T], terms: impl Iterator<Item = (T, Vec<T>)>)
 /// `‖F^{fine} − F^{coarse}‖∞` at the fine vertices, fine = coarse refined `sh` levels.
 fn curve_distance<T: Coord>(coarse: &Polygon<T>, fine: &Polygon<T>, sh: usize) -> T {
     let n = coarse.points.len();
+    let fracs = frac_table::<T>(sh);
     let mut best = T::zero();
     for (big, p) in fine.points.iter().enumerate() {
-        if let Some(w) = weights::<T>(big, sh, n, coarse.closed) {
-            let d = max_dist_to(p, w.into_iter().map(|(i, x)| (x, coarse.points[i].clone())));
+        if let Some(w) = weights::<T>(big, sh, n, coarse.closed, &fracs) {
+            let d = max_dist_to(
+                p,
+                w.into_iter().map(|(i, x)| (x, coarse.points[i].as_slice())),
+            );
             if d > best {
                 best = d;
             }
@@ -189,18 +211,19 @@ fn curve_distance<T: Coord>(coarse: &Polygon<T>, fine: &Polygon<T>, sh: usize) -
 }
 
 fn grid_distance<T: Coord>(coarse: &Grid<T>, fine: &Grid<T>, sh: usize) -> T {
+    let fracs = frac_table::<T>(sh);
     let mut best = T::zero();
     for bi in 0..fine.rows {
-        let Some(wi) = weights::<T>(bi, sh, coarse.rows, coarse.closed) else {
+        let Some(wi) = weights::<T>(bi, sh, coarse.rows, coarse.closed, &fracs) else {
             continue;
         };
         for bj in 0..fine.cols {
-            let Some(wj) = weights::<T>(bj, sh, coarse.cols, coarse.closed) else {
+            let Some(wj) = weights::<T>(bj, sh, coarse.cols, coarse.closed, &fracs) else {
                 continue;
             };
             let terms = wi.iter().flat_map(|(i, x)| {
                 wj.iter()
-                    .map(move |(j, y)| (x.clone() * y.clone(), coarse.at(*i, *j).to_vec()))
+                    .map(move |(j, y)| (x.clone() * y.clone(), coarse.at(*i, *j)))
             });
             let d = max_dist_to(fine.at(bi, bj), terms);
             if d > best {
