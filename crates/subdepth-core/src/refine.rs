@@ -606,7 +606,7 @@ pub fn refine_grid<T: Coord>(
 /// Theorem 1's `γ = max(Σ_{j<t} |ã_{0,j}|, Σ_{j<t} |ã_{1,j}|)` with `ã_{0,j} = Σ_{i>j} a_{0,i}`,
 /// `ã_{1,0} = Σ_{i≥1} a_{1,i} − 1/2`, `ã_{1,j} = Σ_{i>j} a_{1,i}` (`j ≥ 1`).
 ///
-/// It is the exact constant of `‖F^{k+1} − F^k‖∞ ≤ γ ‖Δf^k‖∞` for the parametrisation of the
+/// It is the best constant of `‖F^{k+1} − F^k‖∞ ≤ γ ‖Δf^k‖∞` for the parametrisation of the
 /// module docs: `f^{k+1}_{2i} − f^k_i = Σ_j ã_{0,j} Δf^k_{i+j}` and
 /// `f^{k+1}_{2i+1} − (f^k_i + f^k_{i+1})/2 = Σ_j ã_{1,j} Δf^k_{i+j}`.
 ///
@@ -622,7 +622,9 @@ pub fn gamma(s: &Scheme) -> BigRational {
     for e in 0..2 {
         let a = s.rule(e);
         let mut sum = BigRational::zero();
-        for j in 0..t {
+        // `j < t` as printed; for `t = 0` the odd row still has its `j = 0` term (−1/2), without
+        // which the identity below fails (`f^{k+1}_{2i+1} − (f_i + f_{i+1})/2 = −Δf_i / 2`).
+        for j in 0..t.max(1) {
             let mut tail: BigRational = a[j + 1..].iter().sum();
             if e == 1 && j == 0 {
                 tail -= &half;
@@ -642,4 +644,73 @@ pub fn rule_norm(s: &Scheme) -> BigRational {
         .map(|e| s.rule(e).iter().map(|x| x.abs()).sum::<BigRational>())
         .max()
         .expect("two rules")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measure::measure_curve;
+
+    fn q(n: i64, d: i64) -> BigRational {
+        BigRational::new(n.into(), d.into())
+    }
+
+    #[test]
+    fn t_zero_scheme_keeps_theorem_1() {
+        // a0 = a1 = (1): every point is doubled; the odd midpoint error is −Δ/2.
+        let s = Scheme::new(vec![q(1, 1)], vec![q(1, 1)], false).unwrap();
+        assert_eq!(gamma(&s), q(1, 2));
+        for closed in [true, false] {
+            let p =
+                Polygon::new(vec![vec![q(0, 1)], vec![q(3, 1)], vec![q(1, 1)]], closed).unwrap();
+            let m = measure_curve(&s, &refine(&s, &p, 3).unwrap());
+            assert!(m.theorem1_violations().is_empty(), "closed = {closed}");
+        }
+    }
+
+    #[test]
+    fn open_polygons_measure_inside_their_domain() {
+        let s = crate::presets::preset("dfh4")
+            .unwrap()
+            .scheme::<&str>(&[])
+            .unwrap();
+        let pts: Vec<Vec<f64>> = (0..12).map(|i| vec![f64::from(i * i % 7)]).collect();
+        let p = Polygon::new(pts, false).unwrap();
+        let l = refine(&s, &p, 3).unwrap();
+        assert_eq!(
+            l.iter().map(|x| x.points.len()).collect::<Vec<_>>(),
+            [12, 18, 30, 54]
+        );
+        let m = measure_curve(&s, &l);
+        assert!(m.theorem1_violations().is_empty());
+        assert!(
+            m.levels
+                .iter()
+                .all(|x| x.limit_lower.is_none() && x.limit_upper.is_some())
+        );
+    }
+
+    #[test]
+    fn refusals_are_clear() {
+        let s = crate::presets::preset("chaikin")
+            .unwrap()
+            .scheme::<&str>(&[])
+            .unwrap();
+        let ragged = Polygon::new(vec![vec![0.0, 1.0], vec![2.0]], true).unwrap_err();
+        assert_eq!(
+            ragged.to_string(),
+            "point 1 has 1 coordinates but point 0 has 2"
+        );
+        let dfh4 = crate::presets::preset("dfh4")
+            .unwrap()
+            .scheme::<&str>(&[])
+            .unwrap();
+        let p = Polygon::new(vec![vec![0.0]; 4], false).unwrap(); // 4 points, then 2(4 − 3) = 2
+        let short = refine(&dfh4, &p, 2).unwrap_err();
+        assert!(
+            short.to_string().contains("level 1 is too short"),
+            "{short}"
+        );
+        assert!(refine_f64(&s, &[], true, 3).is_empty());
+    }
 }

@@ -180,7 +180,8 @@ fn random_polygon(dim: usize) -> impl Strategy<Value = Vec<Vec<BigRational>>> {
     prop::collection::vec(prop::collection::vec(small_rational(), dim), 6..12)
 }
 
-/// A random rule of length t + 1 summing to 1: t random entries, the last one completes it.
+/// A random rule of length t + 1 summing to 1: t random entries, the last one completes it
+/// (t = 0 is the degenerate scheme a0 = a1 = (1)).
 fn random_rule(t: usize) -> impl Strategy<Value = Vec<BigRational>> {
     prop::collection::vec((-6i64..=6, 1i64..=8).prop_map(|(n, d)| q(n, d)), t).prop_map(|mut v| {
         let s: BigRational = v.iter().sum();
@@ -190,7 +191,7 @@ fn random_rule(t: usize) -> impl Strategy<Value = Vec<BigRational>> {
 }
 
 fn random_scheme() -> impl Strategy<Value = Scheme> {
-    (1usize..=3)
+    (0usize..=3)
         .prop_flat_map(|t| (random_rule(t), random_rule(t)))
         .prop_map(|(a0, a1)| Scheme::new(a0, a1, false).unwrap())
 }
