@@ -66,14 +66,19 @@ pub mod depth_request;
 pub mod difference;
 pub mod exact;
 pub mod expr;
+pub mod measure;
 pub mod polygon;
+pub mod polygon_file;
 pub mod presets;
 #[cfg(feature = "published")]
 pub mod published;
+pub mod refine;
 #[cfg(feature = "published")]
 pub mod reproduce;
 pub mod request;
 pub mod scheme;
+pub mod verify;
+pub mod worst_case;
 
 pub use constants::{Constants, Mode};
 
