@@ -5,8 +5,10 @@ mod constants_cmd;
 mod depth_cmd;
 mod plot_cmd;
 mod progress;
+mod refine_cmd;
 mod reproduce_cmd;
 mod schemes_cmd;
+mod verify_cmd;
 
 use std::process::ExitCode;
 
@@ -44,5 +46,7 @@ fn run(cli: args::Cli) -> Result<(), String> {
         args::Command::Depth(a) => depth_cmd::run(&a),
         args::Command::Reproduce(a) => reproduce_cmd::run(&a),
         args::Command::Plot(a) => plot_cmd::run(&a),
+        args::Command::Verify(a) => verify_cmd::run(&a),
+        args::Command::Refine(a) => refine_cmd::run(&a),
     }
 }
