@@ -1,9 +1,9 @@
 //! The seam where the depth table (issue 3) and the refinement view (issue 4) plug in.
 //!
 //! The UI asks this module only, and reads the depth report through its JSON (the shape of
-//! `subdepth depth --json`), so it never depends on the core's report types. The depth table is
-//! the core's `depth_request` module; until the core has the `refine` module (issue 4),
-//! [`refine`] says plainly that the view is missing.
+//! `subdepth depth --json`), so it never depends on the core's report types: the depth table
+//! comes from the core's `depth_request` module, the subdivision view from `refine` and
+//! `measure`.
 
 use serde_json::Value;
 
@@ -143,7 +143,7 @@ impl DepthView {
 pub const HAS_DEPTH: bool = true;
 
 /// Whether this build has the refinement view.
-pub const HAS_REFINE: bool = false;
+pub const HAS_REFINE: bool = true;
 
 /// A depth computation in progress (sliced like the constants walk): the core's `DepthJob`.
 pub struct DepthTask {
@@ -212,12 +212,38 @@ pub fn depth_json(request: &str) -> String {
 
 /// The refinement levels `0..=levels` of a polygon (`f64`) with their measurements, or why not.
 pub fn refine(
-    _spec: &subdepth_core::request::SchemeSpec,
-    _points: &[Vec<f64>],
-    _closed: bool,
-    _levels: usize,
+    spec: &subdepth_core::request::SchemeSpec,
+    points: &[Vec<f64>],
+    closed: bool,
+    levels: usize,
 ) -> Result<RefineView, String> {
-    Err("the refinement view is not in this build yet (subdepth-core has no refine module)".into())
+    use subdepth_core::refine::{Polygon, refine};
+    let (scheme, _) = spec.resolve().map_err(|e| e.to_string())?;
+    let p = Polygon::new(points.to_vec(), closed).map_err(|e| e.to_string())?;
+    // The deepest level that fits (an open polygon runs out of points).
+    let mut l = levels;
+    let polys = loop {
+        match refine(&scheme, &p, l) {
+            Ok(v) => break v,
+            Err(_) if l > 0 => l -= 1,
+            Err(e) => return Err(e.to_string()),
+        }
+    };
+    let m = subdepth_core::measure::measure_curve(&scheme, &polys);
+    Ok(RefineView {
+        levels: polys.into_iter().map(|q| q.points).collect(),
+        rows: m
+            .levels
+            .iter()
+            .map(|r| LevelRow {
+                level: r.level,
+                points: r.points,
+                diff_norm: r.diff_norm,
+                step_norm: r.step_norm,
+                step_bound: r.step_bound,
+            })
+            .collect(),
+    })
 }
 
 #[cfg(test)]
@@ -253,6 +279,22 @@ mod tests {
         assert_eq!(out, serde_json::to_string(&direct).unwrap());
         let v: Value = serde_json::from_str(&out).unwrap();
         assert_eq!(v["rows"][0]["depths"][0]["k"], 6);
+    }
+
+    #[test]
+    fn refine_measures() {
+        let spec = subdepth_core::request::SchemeSpec {
+            scheme: Some("chaikin".into()),
+            ..Default::default()
+        };
+        let tri = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0]];
+        let v = refine(&spec, &tri, true, 3).unwrap();
+        assert_eq!(
+            v.levels.iter().map(Vec::len).collect::<Vec<_>>(),
+            [3, 6, 12, 24]
+        );
+        assert_eq!(v.rows.len(), 4);
+        assert!(v.rows[0].step_norm.unwrap() <= v.rows[0].step_bound + 1e-12);
     }
 
     #[test]

@@ -397,7 +397,7 @@ impl CalcApp {
                         .default_open(true)
                         .show(ui, |ui| self.plot_ui(ui));
                     egui::CollapsingHeader::new("Subdivision")
-                        .default_open(false)
+                        .default_open(true)
                         .show(ui, |ui| self.subdivision_ui(ui));
                     ui.add_space(8.0);
                     ui.small(
@@ -895,12 +895,12 @@ impl CalcApp {
                 .min()?;
             Some((steps as usize, k0, eps, d.mode.clone()))
         });
-        ui.strong("Measured ‖F^{k+1} − F^k‖∞ against Theorem 1's bound γ‖Δf^k‖∞");
+        ui.strong("Measured ||F^{k+1} − F^k||∞ against Theorem 1's bound γ||Δf^k||∞");
         egui::ScrollArea::horizontal()
             .id_salt("measure-scroll")
             .show(ui, |ui| {
                 egui::Grid::new("measure").striped(true).show(ui, |ui| {
-                    for h in ["k", "points", "‖Δf^k‖∞", "‖F^{k+1} − F^k‖∞", "γ‖Δf^k‖∞", ""]
+                    for h in ["k", "points", "||Δf^k||∞", "||F^{k+1} − F^k||∞", "γ||Δf^k||∞", ""]
                     {
                         ui.strong(h);
                     }
@@ -913,7 +913,7 @@ impl CalcApp {
                         ui.label(export::decimal(r.step_bound));
                         match &mark {
                             Some((steps, k0, eps, mode)) if *steps == r.level => {
-                                ui.label(format!("← depth for ε = {eps} ({mode}, k0 = {k0})"));
+                                ui.label(format!("<- depth for ε = {eps} ({mode}, k0 = {k0})"));
                             }
                             _ => {
                                 ui.label("");

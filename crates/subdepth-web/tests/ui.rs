@@ -204,3 +204,24 @@ fn large_k_runs_in_slices_with_progress() {
     assert_eq!(r.curve.len(), 14);
     assert!(*frames > 2, "computed in {frames} frames");
 }
+
+#[test]
+fn subdivision_view_measures_each_level() {
+    let mut app = CalcApp::default();
+    app.settings.levels = 3;
+    let mut h = harness(app);
+    h.run();
+    if subdepth_web::adapter::HAS_REFINE {
+        assert!(
+            h.query_all_by_label_contains("Measured").next().is_some(),
+            "measurement table"
+        );
+        // Chaikin on the closed pentagon: 5, 10, 20, 40 points.
+        for n in ["5", "10", "20", "40"] {
+            assert!(has_label(&h, n), "level with {n} points");
+        }
+        h.get_by_label("closed polygon").click();
+        h.run();
+        assert!(h.state().fragment().contains("closed=0"));
+    }
+}
