@@ -458,6 +458,36 @@ impl CalcApp {
         });
         if let Some(p) = active {
             ui.small(format!("{} — {}", p.title, p.source));
+            // The values the paper's tables used (found by recomputing them), one click each.
+            if !p.paper_params.is_empty() {
+                ui.horizontal_wrapped(|ui| {
+                    ui.small("Paper's values:");
+                    let mut seen: Vec<(&str, &str)> = Vec::new();
+                    for (_, name, value) in p.paper_params {
+                        let tables: Vec<String> = p
+                            .paper_params
+                            .iter()
+                            .filter(|(_, n, v)| n == name && v == value)
+                            .map(|(t, _, _)| t.to_string())
+                            .collect();
+                        if seen.contains(&(name, value)) {
+                            continue;
+                        }
+                        seen.push((name, value));
+                        if ui
+                            .small_button(format!(
+                                "{name} = {value} (Tables {})",
+                                tables.join(", ")
+                            ))
+                            .clicked()
+                        {
+                            self.settings
+                                .params
+                                .insert(name.to_string(), value.to_string());
+                        }
+                    }
+                });
+            }
         }
         // Parameters: a slider for exploring, an exact text for the value used.
         let names: Vec<String> = self.settings.params.keys().cloned().collect();
@@ -560,7 +590,7 @@ impl CalcApp {
                 .labelled_by(label.id);
         });
         ui.small(format!(
-            "K is capped at {PAGE_MAX_K0}: the walk visits 2^(K+1) residue classes, so each +1 doubles the time (K = 22 takes minutes)."
+            "K is capped at {PAGE_MAX_K0}: the walk visits 2^(K+1) residue classes, so each +1 doubles the time."
         ));
         ui.horizontal_wrapped(|ui| {
             ui.label("Mode:");
@@ -900,8 +930,14 @@ impl CalcApp {
             .id_salt("measure-scroll")
             .show(ui, |ui| {
                 egui::Grid::new("measure").striped(true).show(ui, |ui| {
-                    for h in ["k", "points", "||Δf^k||∞", "||F^{k+1} − F^k||∞", "γ||Δf^k||∞", ""]
-                    {
+                    for h in [
+                        "k",
+                        "points",
+                        "||Δf^k||∞",
+                        "||F^{k+1} − F^k||∞",
+                        "γ||Δf^k||∞",
+                        "",
+                    ] {
                         ui.strong(h);
                     }
                     ui.end_row();

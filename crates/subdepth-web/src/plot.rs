@@ -204,8 +204,26 @@ pub fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Natively, gives plotters' font layer (`ab_glyph`) egui's bundled sans-serif font, once.
+#[cfg(not(target_arch = "wasm32"))]
+fn ensure_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let defs = egui::FontDefinitions::default();
+        if let Some(data) = defs.font_data.get("Ubuntu-Light") {
+            // Registered once for the process's lifetime: leaking this one copy is intended.
+            let bytes: &'static [u8] = Box::leak((*data.font).as_ref().to_vec().into_boxed_slice());
+            for style in [FontStyle::Normal, FontStyle::Bold] {
+                let _ = plotters::style::register_font("sans-serif", style, bytes);
+            }
+        }
+    });
+}
+
 /// The figure as an SVG document of `size` pixels (light palette, for papers).
 pub fn to_svg(fig: &Figure, size: (u32, u32)) -> String {
+    #[cfg(not(target_arch = "wasm32"))]
+    ensure_font();
     let mut out = String::new();
     {
         let root = SvgOut(SVGBackend::with_string(&mut out, size)).into_drawing_area();
@@ -304,6 +322,8 @@ impl DrawingBackend for SvgOut<'_> {
 
 /// Paints `fig` into `rect` of `painter`.
 pub fn paint(painter: &egui::Painter, rect: egui::Rect, fig: &Figure, dark: bool) {
+    #[cfg(not(target_arch = "wasm32"))]
+    ensure_font();
     let backend = EguiBackend {
         painter: painter.with_clip_rect(rect),
         rect,

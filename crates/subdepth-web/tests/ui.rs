@@ -97,6 +97,9 @@ fn parameter_text_changes_the_scheme() {
     let r = h.state().report().expect("computed");
     assert_eq!(r.scheme.params["w"], "3/40");
     assert_eq!(r.scheme.name.as_deref(), Some("dlg4"));
+    h.get_by_label("w = 0.154 (Tables 1, 5)").click();
+    h.run();
+    assert_eq!(h.state().report().unwrap().scheme.params["w"], "77/500");
     retype(&mut h, "w =", "3/");
     assert!(
         h.query_all_by_label_contains("parameter w:")
