@@ -616,7 +616,7 @@ impl CalcApp {
             let label = ui.label(if self.settings.kind == Kind::Curve {
                 "β:"
             } else {
-                "ψ:"
+                "β (β1 = β2 = β3):"
             });
             ui.add(egui::TextEdit::singleline(&mut self.settings.beta).desired_width(90.0))
                 .labelled_by(label.id);

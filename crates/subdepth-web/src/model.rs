@@ -55,7 +55,7 @@ pub struct Settings {
     pub mode: Mode,
     /// Curves or surfaces.
     pub kind: Kind,
-    /// β (curves) or ψ (surfaces): the size of the initial differences, as an expression.
+    /// β of Theorem 1 (curves), or β1 = β2 = β3 of Theorem 4 (surfaces), as an expression.
     pub beta: String,
     /// The ε values of the depth table, comma separated.
     pub eps: String,
