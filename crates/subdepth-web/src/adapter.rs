@@ -282,6 +282,20 @@ mod tests {
     }
 
     #[test]
+    fn surface_depth_from_the_pages_request() {
+        let s = crate::model::Settings {
+            kind: crate::model::Kind::Surface,
+            ..Default::default()
+        };
+        for mode in [subdepth_core::Mode::Sound, subdepth_core::Mode::Paper] {
+            let v: Value =
+                serde_json::from_str(&depth_json(&s.depth_request(mode).to_string())).unwrap();
+            assert_eq!(v["surface"], true, "{v}");
+            assert_eq!(v["rows"].as_array().map(Vec::len), Some(5), "{v}");
+        }
+    }
+
+    #[test]
     fn refine_measures() {
         let spec = subdepth_core::request::SchemeSpec {
             scheme: Some("chaikin".into()),
