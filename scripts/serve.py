@@ -1,7 +1,7 @@
 """A tiny static server for web/ on 127.0.0.1 with the right type for .wasm.
 
-Usage: python3 scripts/serve.py PORT DIR  (PORT 0 picks a free port; the chosen one is printed
-as `port N` on stdout).
+Usage: python3 scripts/serve.py PORT DIR [-q]  (PORT 0 picks a free port and prints it as
+`port N` on stdout; -q silences the request log).
 """
 
 import functools
@@ -30,7 +30,8 @@ def main():
     root = sys.argv[2] if len(sys.argv) > 2 else "web"
     handler = functools.partial(Handler, directory=root)
     with http.server.ThreadingHTTPServer(("127.0.0.1", port), handler) as httpd:
-        print(f"port {httpd.server_address[1]}", flush=True)
+        if port == 0:
+            print(f"port {httpd.server_address[1]}", flush=True)
         httpd.serve_forever()
 
 
