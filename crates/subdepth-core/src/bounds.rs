@@ -55,11 +55,19 @@ fn abs_sum<'a>(xs: impl IntoIterator<Item = &'a BigRational>) -> BigRational {
 }
 
 /// Theorem 1: the coefficients `ã_{0,j} = Σ_{i=j+1}^{t} a_{0,i}`,
-/// `ã_{1,0} = Σ_{i=1}^{t} a_{1,i} − 1/2`, `ã_{1,j} = Σ_{i=j+1}^{t} a_{1,i}` (`j = 0..t−1`).
+/// `ã_{1,0} = Σ_{i=1}^{t} a_{1,i} − 1/2`, `ã_{1,j} = Σ_{i=j+1}^{t} a_{1,i}` for
+/// `j = 0..max(t, 1)−1`.
 ///
 /// They express rule (1) against the polygon itself:
 /// `f^{k+1}_{2i} − f^k_i = Σ_j ã_{0,j} Δf^k_{i+j}` and
 /// `f^{k+1}_{2i+1} − (f^k_i + f^k_{i+1})/2 = Σ_j ã_{1,j} Δf^k_{i+j}`.
+///
+/// **Where this differs from the paper.** As printed, `j` runs over `0..t−1`, which is empty for
+/// `t = 0` and so drops the odd row's `ã_{1,0} = −1/2`; but for `t = 0` the second identity reads
+/// `f^{k+1}_{2i+1} − (f_i + f_{i+1})/2 = −Δf^k_i / 2`, so that term is needed for Theorem 1 to
+/// hold. Both rows therefore always have at least the `j = 0` entry (`ã_{0,0} = 0` when `t = 0`).
+/// For `t ≥ 1`, every scheme of the paper's tables, the coefficients are exactly the printed
+/// ones, so paper mode still reproduces the tables.
 ///
 /// ```
 /// use subdepth_core::{presets::preset, bounds::a_tilde};
@@ -72,7 +80,8 @@ pub fn a_tilde(s: &Scheme) -> [Vec<BigRational>; 2] {
     let mut out: [Vec<BigRational>; 2] = [Vec::new(), Vec::new()];
     for (e, o) in out.iter_mut().enumerate() {
         let a = s.rule(e);
-        for j in 0..t {
+        // `j < max(t, 1)`, not `j < t` as printed: see above.
+        for j in 0..t.max(1) {
             let mut v: BigRational = a[j + 1..].iter().sum();
             if e == 1 && j == 0 {
                 v -= half();
@@ -83,20 +92,30 @@ pub fn a_tilde(s: &Scheme) -> [Vec<BigRational>; 2] {
     out
 }
 
-/// Theorem 1: `g_e = Σ_{j=0}^{t−1} |ã_{e,j}|` for `e = 0, 1`.
+/// Theorem 1: `g_e = Σ_j |ã_{e,j}|` for `e = 0, 1` (over the `j` of [`a_tilde`]).
 pub fn a_tilde_sums(s: &Scheme) -> [BigRational; 2] {
     let [t0, t1] = a_tilde(s);
     [abs_sum(&t0), abs_sum(&t1)]
 }
 
-/// Theorem 1: `γ = max(Σ_{j=0}^{t−1} |ã_{0,j}|, Σ_{j=0}^{t−1} |ã_{1,j}|)`, so that
+/// Theorem 1: `γ = max(Σ_j |ã_{0,j}|, Σ_j |ã_{1,j}|)`, so that
 /// `‖F^{k+1} − F^k‖∞ ≤ γ ‖Δf^k‖∞` for the piecewise-linear `F^k` through `f^k_i` at `i/2^k`.
 ///
+/// The one γ of the crate: both modes, the depth tables, the measurements and the verification
+/// use it. It keeps the odd row's `j = 0` term when `t = 0` (see [`a_tilde`]: the printed sum
+/// over `j = 0..t−1` would give `γ = 0` there, which is not a bound); for `t ≥ 1` it is the
+/// printed value.
+///
 /// ```
-/// use subdepth_core::{presets::preset, bounds::gamma};
+/// use subdepth_core::{presets::preset, bounds::gamma, scheme::Scheme};
+/// use num_rational::BigRational;
 /// let g = |n: &str| gamma(&preset(n).unwrap().scheme::<&str>(&[]).unwrap()).to_string();
 /// assert_eq!(g("chaikin"), "1/4");
 /// assert_eq!(g("linear"), "0"); // the limit is the polygon itself
+/// // t = 0 (every point doubled): the odd midpoint is off by Δf/2.
+/// let one = BigRational::from_integer(1.into());
+/// let s = Scheme::new(vec![one.clone()], vec![one], false).unwrap();
+/// assert_eq!(gamma(&s).to_string(), "1/2");
 /// ```
 pub fn gamma(s: &Scheme) -> BigRational {
     let [g0, g1] = a_tilde_sums(s);

@@ -32,7 +32,8 @@ use num_rational::BigRational;
 use num_traits::One;
 
 use crate::constants::{Mode, curve_constants, surface_constants};
-use crate::refine::{Coord, Grid, Polygon, gamma, rule_norm};
+use crate::bounds::gamma;
+use crate::refine::{Coord, Grid, Polygon, rule_norm};
 use crate::scheme::Scheme;
 
 /// The largest `k0` tried for the tail factor.

@@ -603,41 +603,6 @@ pub fn refine_grid<T: Coord>(
     Ok(out)
 }
 
-/// Theorem 1's `γ = max(Σ_{j<t} |ã_{0,j}|, Σ_{j<t} |ã_{1,j}|)` with `ã_{0,j} = Σ_{i>j} a_{0,i}`,
-/// `ã_{1,0} = Σ_{i≥1} a_{1,i} − 1/2`, `ã_{1,j} = Σ_{i>j} a_{1,i}` (`j ≥ 1`).
-///
-/// It is the best constant of `‖F^{k+1} − F^k‖∞ ≤ γ ‖Δf^k‖∞` for the parametrisation of the
-/// module docs: `f^{k+1}_{2i} − f^k_i = Σ_j ã_{0,j} Δf^k_{i+j}` and
-/// `f^{k+1}_{2i+1} − (f^k_i + f^k_{i+1})/2 = Σ_j ã_{1,j} Δf^k_{i+j}`.
-///
-/// ```
-/// use subdepth_core::{presets::preset, refine::gamma};
-/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
-/// assert_eq!(gamma(&s).to_string(), "1/4");
-/// ```
-pub fn gamma(s: &Scheme) -> BigRational {
-    let t = s.t();
-    let half = BigRational::new(1.into(), 2.into());
-    let mut best = BigRational::zero();
-    for e in 0..2 {
-        let a = s.rule(e);
-        let mut sum = BigRational::zero();
-        // `j < t` as printed; for `t = 0` the odd row still has its `j = 0` term (−1/2), without
-        // which the identity below fails (`f^{k+1}_{2i+1} − (f_i + f_{i+1})/2 = −Δf_i / 2`).
-        for j in 0..t.max(1) {
-            let mut tail: BigRational = a[j + 1..].iter().sum();
-            if e == 1 && j == 0 {
-                tail -= &half;
-            }
-            sum += tail.abs();
-        }
-        if sum > best {
-            best = sum;
-        }
-    }
-    best
-}
-
 /// `max_e Σ_m |a_{e,m}|`: the norm `‖S_a‖∞` of rule (1) itself.
 pub fn rule_norm(s: &Scheme) -> BigRational {
     (0..2)
@@ -649,6 +614,7 @@ pub fn rule_norm(s: &Scheme) -> BigRational {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bounds::gamma;
     use crate::measure::measure_curve;
 
     fn q(n: i64, d: i64) -> BigRational {

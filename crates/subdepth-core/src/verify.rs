@@ -17,7 +17,8 @@ use num_traits::{One, Signed, Zero};
 use crate::constants::{ConstantsError, Mode, check_k0, curve_constants, surface_constants};
 use crate::exact::{Exact, to_f64};
 use crate::measure::limit_interval;
-use crate::refine::{Polygon, RefineError, gamma, refine, refine_grid};
+use crate::bounds::gamma;
+use crate::refine::{Polygon, RefineError, refine, refine_grid};
 use crate::scheme::Scheme;
 use crate::worst_case::{scaled, worst_field, worst_polygon};
 
