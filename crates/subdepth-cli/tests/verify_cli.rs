@@ -197,3 +197,42 @@ fn verify_accepts_hand_typed_rules() {
     assert_eq!(code, 2);
     assert!(err.contains("eps must be positive"), "{err}");
 }
+
+/// The depth claims `verify` checks are the numbers `depth` prints: the paper's `k` (blocks, nearest
+/// rounding) and the sound depth (steps), row by row, including the rows without a depth.
+#[test]
+fn verify_depth_claims_are_the_numbers_depth_prints() {
+    for scheme in ["dlm3", "chaikin"] {
+        let common = [
+            "--scheme", scheme, "--k0", "4", "--beta", "0.1", "--eps", "2.4e-11",
+        ];
+        let mut args = vec!["verify", "--json", "--depth-points", "64"];
+        args.extend(common);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let rows = v["depth"]["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), 4);
+        for (mode, field) in [("paper", "paper_depth"), ("sound", "sound_depth")] {
+            let mut args = vec!["depth", "--json", "--mode", mode];
+            args.extend(common);
+            let (code, out, err) = run(&args);
+            assert_eq!(code, 0, "{err}");
+            let d: serde_json::Value = serde_json::from_str(&out).unwrap();
+            let depth_rows = d["rows"].as_array().unwrap();
+            assert_eq!(depth_rows.len(), 4);
+            for (r, dr) in rows.iter().zip(depth_rows) {
+                assert_eq!(r["k0"], dr["k0"]);
+                assert_eq!(
+                    r[field], dr["depths"][0]["k"],
+                    "{scheme} {mode} k0 = {}",
+                    r["k0"]
+                );
+            }
+            if scheme == "dlm3" && mode == "sound" {
+                // Sound D_1 = 3/2, D_2 = 1: no depth in rows 1 and 2, in both commands.
+                assert!(rows[0][field].is_null() && rows[1][field].is_null());
+            }
+        }
+    }
+}

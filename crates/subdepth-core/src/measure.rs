@@ -31,8 +31,8 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::One;
 
-use crate::constants::{Mode, curve_constants, surface_constants};
 use crate::bounds::gamma;
+use crate::constants::{Mode, curve_constants, surface_constants};
 use crate::refine::{Coord, Grid, Polygon, rule_norm};
 use crate::scheme::Scheme;
 

@@ -12,12 +12,13 @@
 //! limit of the worst-case polygon (scaled to `‖Δf^0‖∞ = β`) at each of those levels.
 
 use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
+use num_traits::{Signed, Zero};
 
-use crate::constants::{ConstantsError, Mode, check_k0, curve_constants, surface_constants};
-use crate::exact::{Exact, to_f64};
-use crate::measure::limit_interval;
 use crate::bounds::gamma;
+use crate::constants::{ConstantsError, Mode, check_k0, curve_constants, surface_constants};
+use crate::depth::{DepthError, Rounding, SoundTail, paper_depth};
+use crate::exact::Exact;
+use crate::measure::limit_interval;
 use crate::refine::{Polygon, RefineError, refine, refine_grid};
 use crate::scheme::Scheme;
 use crate::worst_case::{scaled, worst_field, worst_polygon};
@@ -53,6 +54,9 @@ pub enum VerifyError {
     /// `β ≤ 0` or `ε ≤ 0`.
     #[error("{0} must be positive")]
     NotPositive(&'static str),
+    /// A depth that [`crate::depth`] refuses to report (too deep).
+    #[error(transparent)]
+    Depth(#[from] DepthError),
 }
 
 /// One row of the curve check.
@@ -388,66 +392,6 @@ impl VerifyRequest {
     }
 }
 
-/// Theorem 3 as the paper's tables use it: `k = round(log_{1/D}(γβ / (ε(1 − D))))` with the
-/// paper-mode `D = D_{k0} < 1` and Theorem 1's `γ` (clamped at 0; `None` for `D ≥ 1`).
-///
-/// Private stand-in for the shared depth module (issue 3, branch `depth`): switch to it after
-/// the merge.
-fn paper_depth_inline(
-    gamma: &BigRational,
-    d: &BigRational,
-    beta: &BigRational,
-    eps: &BigRational,
-) -> Option<u64> {
-    let one = BigRational::one();
-    if *d >= one {
-        return None;
-    }
-    let g = to_f64(gamma);
-    if g == 0.0 || d.is_zero() {
-        return Some(0);
-    }
-    let arg = to_f64(&(gamma * beta / (eps * (&one - d))));
-    let k = (arg.ln() / (1.0 / to_f64(d)).ln()).round();
-    Some(if k > 0.0 { k as u64 } else { 0 })
-}
-
-/// The sound depth: the least `n` with `γ β Σ_{j≥n} s_j ≤ ε`, where
-/// `s_j = D_{k0}^{⌊j/k0⌋} D_{j mod k0}` from the sound `D_0 = 1, D_1, …, D_{k0}` bounds
-/// `‖Δf^j‖∞ / ‖Δf^0‖∞`, so that `‖F^∞ − F^n‖∞ ≤ γ Σ_{j≥n} ‖Δf^j‖∞ ≤ ε` for every polygon with
-/// `‖Δf^0‖∞ ≤ β`. `None` if the sound `D_{k0} ≥ 1` or `n` would exceed 100000.
-pub fn sound_depth(
-    gamma: &BigRational,
-    sound: &[BigRational],
-    beta: &BigRational,
-    eps: &BigRational,
-) -> Option<u64> {
-    let one = BigRational::one();
-    let k0 = sound.len();
-    let d = sound.last()?;
-    if *d >= one {
-        return None;
-    }
-    let mut ds = vec![one.clone()];
-    ds.extend(sound[..k0 - 1].iter().cloned());
-    let total: BigRational = ds.iter().sum();
-    let rest = d * &total / (&one - d); // Σ_{j≥k0} s_j
-    let c = gamma * beta;
-    // T(q k0 + r) = D^q (Σ_{r'≥r} ds_{r'} + rest).
-    let mut dq = one.clone();
-    for q in 0..=(100_000 / k0 as u64) {
-        let mut within: BigRational = total.clone();
-        for (r, dr) in ds.iter().enumerate() {
-            if &c * &dq * (&within + &rest) <= *eps {
-                return Some(q * k0 as u64 + r as u64);
-            }
-            within -= dr;
-        }
-        dq *= d;
-    }
-    None
-}
-
 /// One reading of a depth, measured on the worst-case polygon.
 #[derive(Clone, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -471,13 +415,15 @@ pub struct DepthReading {
 pub struct DepthRow {
     /// Number of convolutions.
     pub k0: usize,
-    /// Theorem 3 with the paper's `D_{k0}`, rounded as the tables are.
+    /// Theorem 3 with the paper's `D_{k0}`, rounded as the tables are: exactly the `k` that
+    /// `subdepth depth --mode paper` prints ([`crate::depth::paper_depth`], nearest).
     pub paper_depth: Option<u64>,
     /// The paper's depth read as single refinement steps (as Theorem 2 writes `D_{k0}^k`).
     pub paper_as_steps: Option<DepthReading>,
     /// The paper's depth read as blocks of `k0` steps (what the convolution proves).
     pub paper_as_blocks: Option<DepthReading>,
-    /// [`sound_depth`] with the sound `D_1..D_{k0}`.
+    /// The sound depth of row `k0`: exactly the number `subdepth depth` (sound mode) prints,
+    /// [`SoundTail::depth_table`] on the sound `D_1..D_{k0}` with the prefactor `γβ`.
     pub sound_depth: Option<u64>,
     /// The sound depth, measured.
     pub sound: Option<DepthReading>,
@@ -587,13 +533,17 @@ pub fn check_depth_capped(
         .into_iter()
         .map(|c| c.d.0)
         .collect();
+    // The same functions, on the same numbers, as `depth` (curves, β given, one ε).
+    let prefactor = &g * beta;
+    let sound_depths =
+        SoundTail::new(sound).depth_table(k_max, &prefactor, std::slice::from_ref(eps))?;
     let mut rows = Vec::new();
-    for (i, p) in paper.iter().enumerate() {
+    for (p, sd) in paper.iter().zip(&sound_depths) {
         let k0 = p.k0;
         let w = worst_polygon(s, k0)?;
         let poly = scaled(&w.polygon, beta);
-        let pd = paper_depth_inline(&g, &p.d.0, beta, eps);
-        let sd = sound_depth(&g, &sound[..=i], beta, eps);
+        let pd = paper_depth(&prefactor, &p.d.0, eps, Rounding::Nearest)?;
+        let sd = sd[0];
         // Readings of equal depth are measured once.
         let mut seen: Vec<DepthReading> = Vec::new();
         let mut read = |n: u64| {
@@ -631,30 +581,17 @@ mod tests {
     }
 
     #[test]
-    fn paper_depth_of_table_2() {
-        // Chaikin: γ = 1/4, paper D_1 = 1/2; β = 1/10, ε = 1/1000: log_2(0.025 / 0.0005) = 5.64.
+    fn depth_claims_are_the_depth_modules_numbers() {
+        // Chaikin: γ = 1/4, paper D_1 = 1/2; β = 1/10, ε = 1/1000: log_2(0.025 / 0.0005) = 5.64,
+        // so 6 blocks; sound: Σ_{j≥n} 2^-j = 2^{1-n}, γβ 2^{1-n} ≤ 1/1000 first at n = 6.
         let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
-        let g = gamma(&s);
-        assert_eq!(
-            paper_depth_inline(&g, &q(1, 2), &q(1, 10), &q(1, 1000)),
-            Some(6)
-        );
-        assert_eq!(
-            paper_depth_inline(&g, &q(1, 1), &q(1, 10), &q(1, 1000)),
-            None
-        );
-    }
-
-    #[test]
-    fn sound_depth_is_the_least_sufficient() {
-        // Chaikin: s_j = 2^-j, Σ_{j≥n} = 2^{1-n}; γβ = 1/40: need 2^{1-n}/40 ≤ 1/1000, n = 6.
-        let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
-        let g = gamma(&s);
-        assert_eq!(sound_depth(&g, &[q(1, 2)], &q(1, 10), &q(1, 1000)), Some(6));
-        assert_eq!(
-            sound_depth(&g, &[q(1, 2), q(1, 4)], &q(1, 10), &q(1, 1000)),
-            Some(6)
-        );
-        assert_eq!(sound_depth(&g, &[q(1, 1)], &q(1, 10), &q(1, 1000)), None);
+        let c = check_depth(&s, 2, &q(1, 10), &q(1, 1000)).unwrap();
+        assert_eq!(c.rows[0].paper_depth, Some(6));
+        assert_eq!(c.rows[0].sound_depth, Some(6));
+        assert_eq!(c.rows[1].sound_depth, Some(6));
+        // A scheme whose D_1 is not below 1 has no depth in that row, in both modes.
+        let s = preset("dlm3").unwrap().scheme::<&str>(&[]).unwrap();
+        let c = check_depth(&s, 1, &q(1, 10), &q(1, 1000)).unwrap();
+        assert_eq!(c.rows[0].sound_depth, None);
     }
 }

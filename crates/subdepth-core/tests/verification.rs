@@ -4,10 +4,10 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 use proptest::prelude::*;
 
+use subdepth_core::bounds::gamma;
 use subdepth_core::constants::{Mode, curve_constants, surface_constants};
 use subdepth_core::measure::{limit_interval, measure_curve, measure_surface};
 use subdepth_core::presets::{PRESETS, preset};
-use subdepth_core::bounds::gamma;
 use subdepth_core::refine::{Grid, Polygon, refine, refine_f64, refine_grid};
 use subdepth_core::verify::{verify_curves, verify_surfaces};
 use subdepth_core::worst_case::{worst_field, worst_polygon};
@@ -330,7 +330,7 @@ fn sound_depth_is_never_refuted() {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
-    /// The sound depth printed by `verify --beta --eps` is never refuted by a random polygon:
+    /// The sound depth printed by `depth` and `verify --beta --eps` is never refuted by a random polygon:
     /// at that depth the proven lower end of ‖F^∞ − F^n‖ never exceeds ε.
     #[test]
     fn sound_depth_holds_on_random_polygons(
@@ -338,7 +338,7 @@ proptest! {
         pts in random_polygon(1),
         tenths in 1i64..=5,
     ) {
-        use subdepth_core::verify::sound_depth;
+        use subdepth_core::depth::SoundTail;
         let sound: Vec<BigRational> = curve_constants(&s, Mode::Sound, 4)
             .unwrap()
             .into_iter()
@@ -350,12 +350,54 @@ proptest! {
         let beta = p.diff_norm();
         prop_assume!(beta.is_positive());
         let eps = &beta * q(tenths, 10);
-        let n = sound_depth(&gamma(&s), &sound[..=k0.unwrap()], &beta, &eps).unwrap() as usize;
+        // What `depth` and `verify` print for the first contractive row.
+        let k0 = k0.unwrap() + 1;
+        let table = SoundTail::new(sound[..k0].to_vec())
+            .depth_table(k0, &(gamma(&s) * &beta), std::slice::from_ref(&eps))
+            .unwrap();
+        let n = table[k0 - 1][0].unwrap() as usize;
         let deepest = n + 4;
         prop_assume!(deepest < 20 && p.points.len() << deepest <= 1 << 13);
         let levels = refine(&s, &p, deepest).unwrap();
         if let Some((Some(lo), _)) = limit_interval(&s, &levels, n) {
             prop_assert!(lo.0 <= eps, "depth {n}: error ≥ {} > ε = {}", lo, eps);
+        }
+    }
+}
+
+/// `verify`'s depth claims are `depth`'s numbers: the paper `k` (nearest) and the sound depth of
+/// every row, for presets with and without non-contractive rows.
+#[test]
+fn verify_depth_claims_equal_depth_reports() {
+    use subdepth_core::depth_request::DepthRequest;
+    use subdepth_core::request::SchemeSpec;
+    use subdepth_core::verify::check_depth_capped;
+    let (beta, eps) = (q(1, 10), q(24, 1_000_000_000_000));
+    for name in ["dlm3", "dfh4", "chaikin"] {
+        let c = check_depth_capped(&scheme(name), 4, &beta, &eps, 64).unwrap();
+        for mode in [Mode::Paper, Mode::Sound] {
+            let report = DepthRequest {
+                scheme: SchemeSpec {
+                    scheme: Some(name.into()),
+                    ..Default::default()
+                },
+                beta: Some("1/10".into()),
+                eps: vec!["24/1000000000000".into()],
+                k0: Some(4),
+                mode: Some(mode),
+                ..Default::default()
+            }
+            .run()
+            .unwrap();
+            assert_eq!(report.rows.len(), c.rows.len());
+            for (v, d) in c.rows.iter().zip(&report.rows) {
+                assert_eq!(v.k0, d.k0);
+                let claimed = match mode {
+                    Mode::Paper => v.paper_depth,
+                    Mode::Sound => v.sound_depth,
+                };
+                assert_eq!(claimed, d.depths[0].k, "{name} {mode:?} k0 = {}", v.k0);
+            }
         }
     }
 }
