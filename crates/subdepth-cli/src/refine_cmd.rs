@@ -8,7 +8,7 @@ use num_rational::BigRational;
 use subdepth_core::exact::to_f64;
 use subdepth_core::expr::format_exact;
 use subdepth_core::measure::measure_curve;
-use subdepth_core::polygon_file::parse_polygon;
+use subdepth_core::polygon::parse_curve;
 use subdepth_core::refine::{Polygon, refine};
 
 use crate::args::SchemeArgs;
@@ -30,7 +30,8 @@ pub(crate) enum Format {
 pub(crate) struct RefineArgs {
     #[command(flatten)]
     pub(crate) scheme: SchemeArgs,
-    /// The polygon: one point per line, coordinates separated by commas or spaces, # comments.
+    /// The polygon: one point per line, coordinates separated by commas or spaces, # comments;
+    /// one block of points (a blank line between points would make it a surface grid).
     #[arg(long, value_name = "FILE")]
     pub(crate) polygon: PathBuf,
     /// Number of refinement steps L (levels 0..L are written).
@@ -57,7 +58,7 @@ pub(crate) fn run(a: &RefineArgs) -> Result<(), String> {
     let (s, info) = a.scheme.spec()?.resolve().map_err(|e| e.to_string())?;
     let text = std::fs::read_to_string(&a.polygon)
         .map_err(|e| format!("cannot read {}: {e}", a.polygon.display()))?;
-    let pts = parse_polygon(&text).map_err(|e| format!("{}: {e}", a.polygon.display()))?;
+    let pts = parse_curve(&text).map_err(|e| format!("{}: {e}", a.polygon.display()))?;
     let format = if a.json { Format::Json } else { a.format };
     let out = if a.exact {
         let p = Polygon::new(pts, a.closed).map_err(|e| e.to_string())?;

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 use num_rational::BigRational;
-use subdepth_core::polygon_file::{parse_number, write_polygon};
+use subdepth_core::expr::parse_value;
+use subdepth_core::polygon::write_polygon;
 use subdepth_core::request::SchemeInfo;
 use subdepth_core::verify::{DepthCheck, DepthReading, VerifyReport, verify};
 use subdepth_core::worst_case::worst_polygon;
@@ -49,7 +50,7 @@ struct Output<'a> {
 }
 
 fn number(name: &str, text: &str) -> Result<BigRational, String> {
-    parse_number(text).map_err(|e| format!("--{name} '{text}': {e}"))
+    parse_value(text).map_err(|e| format!("--{name} '{text}': {e}"))
 }
 
 pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {

@@ -168,6 +168,20 @@ fn bad_input_gives_one_line_errors() {
         ],
         "line 2, column 3",
     );
+    // A curve file with a blank line between points is two blocks (a grid): named, not joined.
+    let split = tmp("split.txt", "0 0\n1 0\n\n1 1\n");
+    one_line_error(
+        &[
+            "depth",
+            "--scheme",
+            "chaikin",
+            "--polygon",
+            split.to_str().unwrap(),
+            "--eps",
+            "1e-3",
+        ],
+        "line 4: a blank line starts a second block of points, so this file is a surface grid of 2 rows",
+    );
     let empty = tmp("empty.txt", "# nothing\n\n");
     one_line_error(
         &[

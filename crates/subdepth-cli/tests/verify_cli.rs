@@ -149,6 +149,24 @@ fn refine_formats_and_errors() {
     assert!(err.contains("line 3, column 5"), "{err}");
     assert_eq!(err.lines().count(), 1);
 
+    // A blank line between points makes a surface grid: refine takes curves and says so.
+    std::fs::write(&file, "\n0 0\n1 0\n\n1 1\n0 1\n\n").unwrap();
+    let (code, _, err) = run(&[
+        "refine",
+        "--scheme",
+        "chaikin",
+        "--polygon",
+        f,
+        "--levels",
+        "1",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("line 5: a blank line starts a second block of points, so this file is a surface grid of 2 rows"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1);
+
     std::fs::write(&file, "0\n1\n").unwrap();
     let (code, _, err) = run(&[
         "refine",

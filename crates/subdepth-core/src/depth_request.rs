@@ -45,7 +45,7 @@ use crate::convolution::JobStatus;
 use crate::depth::{Rounding, SoundTail, paper_depth};
 use crate::exact::Exact;
 use crate::expr::parse_value;
-use crate::polygon::{Norm, PolygonData, curve_beta, grid_betas, parse_polygon};
+use crate::polygon::{Norm, PolygonData, curve_beta, grid_betas, parse_curve, parse_polygon};
 use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec};
 
 /// A control polygon given inline.
@@ -215,6 +215,11 @@ impl DepthRequest {
             return Ok(Betas::Surface([v[0].clone(), v[1].clone(), v[2].clone()]));
         }
         let data = match self.polygon.as_ref().expect("one given") {
+            // A curve's text must be one block (a blank line between points is refused with
+            // the line where the second block starts); a surface's is parsed as a grid.
+            PolygonInput::Text(t) if !self.surface => {
+                PolygonData::Curve(parse_curve(t).map_err(poly_err)?)
+            }
             PolygonInput::Text(t) => parse_polygon(t).map_err(poly_err)?,
             PolygonInput::Curve(p) => PolygonData::Curve(parse_points(p)?),
             PolygonInput::Grid(g) => PolygonData::Grid(

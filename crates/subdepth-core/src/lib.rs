@@ -36,7 +36,8 @@
 //! # Error bounds and depth
 //!
 //! - [`bounds`]: γ (Theorem 1), η, τ, ξ and ψ (Theorem 4), and the sound surface factor.
-//! - [`polygon`]: control polygons and grids in `R^N`, their β, β1, β2, β3.
+//! - [`polygon`]: control polygons and grids in `R^N`, their β, β1, β2, β3, and the polygon file
+//!   format (the one reader and writer).
 //! - [`depth`]: Theorems 2/3 and 5/6 as printed (paper mode, k in blocks of k0 steps) and the
 //!   sound bound and depth (refinement steps), with proofs in the module docs.
 //! - [`depth_request`]: `DepthRequest` → `DepthReport`, the JSON of `subdepth depth --json`.
@@ -68,7 +69,6 @@ pub mod exact;
 pub mod expr;
 pub mod measure;
 pub mod polygon;
-pub mod polygon_file;
 pub mod presets;
 #[cfg(feature = "published")]
 pub mod published;

@@ -4,9 +4,30 @@
 //! norm is available as a rigorous rational upper bound (every bound of this crate holds for any
 //! norm on `R^N`, since the schemes act coordinate-wise with scalar coefficients).
 //!
-//! The text format (the CLI's `--polygon FILE`): one point per line, coordinates separated by
-//! commas and/or spaces, each an exact expression (`1/3`, `0.25`, `-2e-3`); `#` starts a comment;
-//! a surface is a grid whose rows are separated by one or more blank lines.
+//! # The polygon file format
+//!
+//! The one reader of the crate (`depth --polygon`, `refine --polygon`) and its writer
+//! (`verify --emit-polygon`):
+//!
+//! ```text
+//! # a unit square (comments run from '#' to the end of the line)
+//! 0, 0
+//! 1 0        # commas, spaces or tabs separate coordinates
+//! 1, 1
+//! 0 1/1      # exact values: integers, decimals (read exactly), p/q, 2.4e-11
+//! ```
+//!
+//! - One point per line; coordinates separated by commas and/or white space, each an exact
+//!   expression ([`crate::expr::parse_value`]: `1/3`, `0.25`, `-2e-3`, `1/2 + 1/3` without
+//!   spaces); every point has the same number of coordinates (at least one).
+//! - `#` starts a comment. A comment-only line is ignored.
+//! - **Blocks.** A truly blank line (nothing but white space) ends a block of points. Blank lines
+//!   before the first point, after the last, and repeated blank lines are harmless. A file with
+//!   **one** block is a curve ([`PolygonData::Curve`]); a file with **several** blocks is a
+//!   surface grid whose rows are the blocks ([`PolygonData::Grid`], all rows equally long).
+//!   Commands that take a curve ([`parse_curve`]) refuse a file with several blocks and name the
+//!   line where the second one starts, rather than silently joining the rows.
+//! - Errors name the line and column (both 1-based).
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -59,6 +80,16 @@ pub enum PolygonError {
         /// Points expected.
         expected: usize,
     },
+    /// A file of several blocks (a surface grid) where a curve was asked for.
+    #[error(
+        "line {line}: a blank line starts a second block of points, so this file is a surface grid of {rows} rows; a curve takes one block: remove the blank lines between its points"
+    )]
+    NotACurve {
+        /// 1-based line where the second block starts.
+        line: usize,
+        /// Number of blocks (grid rows).
+        rows: usize,
+    },
     /// No points at all.
     #[error("the polygon is empty: give at least two points")]
     Empty,
@@ -99,6 +130,56 @@ pub enum PolygonData {
 /// assert_eq!(err.to_string(), "line 2, column 5: point has 3 coordinates, but the first point has 2");
 /// ```
 pub fn parse_polygon(text: &str) -> Result<PolygonData, PolygonError> {
+    let mut blocks = parse_blocks(text)?;
+    match blocks.len() {
+        0 => Err(PolygonError::Empty),
+        1 => Ok(PolygonData::Curve(blocks.pop().expect("one").1)),
+        _ => {
+            let expected = blocks[0].1.len();
+            for (row, (line, b)) in blocks.iter().enumerate() {
+                if b.len() != expected {
+                    return Err(PolygonError::RaggedRow {
+                        line: *line,
+                        row: row + 1,
+                        found: b.len(),
+                        expected,
+                    });
+                }
+            }
+            Ok(PolygonData::Grid(blocks.into_iter().map(|b| b.1).collect()))
+        }
+    }
+}
+
+/// Parses a curve: the text format of the module docs with exactly one block of points (blank
+/// lines only before the first point or after the last). A file of several blocks is refused
+/// with [`PolygonError::NotACurve`], which names where the second block starts.
+///
+/// ```
+/// use subdepth_core::polygon::parse_curve;
+/// let pts = parse_curve("\n# square\n0, 0\n1 0\n1,1 # top right\n0 1/2\n\n").unwrap();
+/// assert_eq!(pts.len(), 4);
+/// assert_eq!(pts[3][1].to_string(), "1/2");
+/// assert_eq!(parse_curve("0 2.4e-11\n").unwrap()[0][1].to_string(), "3/125000000000");
+/// let err = parse_curve("0 0\n1 x\n").unwrap_err();
+/// assert!(err.to_string().starts_with("line 2, column 3: coordinate 'x'"));
+/// let err = parse_curve("0 0\n1 0\n\n1 1\n").unwrap_err();
+/// assert!(err.to_string().starts_with("line 4: a blank line starts a second block of points"));
+/// ```
+pub fn parse_curve(text: &str) -> Result<Vec<Point>, PolygonError> {
+    let mut blocks = parse_blocks(text)?;
+    match blocks.len() {
+        0 => Err(PolygonError::Empty),
+        1 => Ok(blocks.pop().expect("one").1),
+        rows => Err(PolygonError::NotACurve {
+            line: blocks[1].0,
+            rows,
+        }),
+    }
+}
+
+/// The blocks of points of a polygon file, each with the line it starts on.
+fn parse_blocks(text: &str) -> Result<Vec<(usize, Vec<Point>)>, PolygonError> {
     let mut blocks: Vec<(usize, Vec<Point>)> = Vec::new();
     let mut current: Vec<Point> = Vec::new();
     let mut current_start = 0usize;
@@ -168,24 +249,33 @@ pub fn parse_polygon(text: &str) -> Result<PolygonData, PolygonError> {
     if !current.is_empty() {
         blocks.push((current_start, current));
     }
-    match blocks.len() {
-        0 => Err(PolygonError::Empty),
-        1 => Ok(PolygonData::Curve(blocks.pop().expect("one").1)),
-        _ => {
-            let expected = blocks[0].1.len();
-            for (row, (line, b)) in blocks.iter().enumerate() {
-                if b.len() != expected {
-                    return Err(PolygonError::RaggedRow {
-                        line: *line,
-                        row: row + 1,
-                        found: b.len(),
-                        expected,
-                    });
-                }
-            }
-            Ok(PolygonData::Grid(blocks.into_iter().map(|b| b.1).collect()))
+    Ok(blocks)
+}
+
+/// Writes a curve's exact points as polygon-file text (one block, so [`parse_curve`] reads it
+/// back), after `#`-prefixed comment lines.
+///
+/// ```
+/// use subdepth_core::polygon::{parse_curve, write_polygon};
+/// let pts = parse_curve("0 1/2\n-1 3\n").unwrap();
+/// let text = write_polygon(&pts, &["two points"]);
+/// assert_eq!(text, "# two points\n0 1/2\n-1 3\n");
+/// assert_eq!(parse_curve(&text).unwrap(), pts);
+/// ```
+pub fn write_polygon(points: &[Point], comments: &[&str]) -> String {
+    let mut out = String::new();
+    for c in comments {
+        for l in c.lines() {
+            out.push_str("# ");
+            out.push_str(l);
+            out.push('\n');
         }
     }
+    for p in points {
+        out.push_str(&point_strings(p).join(" "));
+        out.push('\n');
+    }
+    out
 }
 
 /// A rational `r ≥ sqrt(x)` (equal when `x` is the square of a rational), within a relative

@@ -372,7 +372,7 @@ impl VerifyRequest {
         use crate::request::RequestError;
         let (s, scheme) = self.scheme.resolve()?;
         let num = |name: &str, t: &str| {
-            crate::polygon_file::parse_number(t)
+            crate::expr::parse_value(t)
                 .map_err(|e| RequestError::Invalid(format!("{name} '{t}': {e}")))
         };
         let be = match (&self.beta, &self.eps) {

@@ -3,7 +3,8 @@
 use num_rational::BigRational;
 use proptest::prelude::*;
 use subdepth_core::polygon::{
-    Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_polygon, sqrt_upper,
+    Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
+    sqrt_upper, write_polygon,
 };
 
 fn q(n: i64, d: i64) -> BigRational {
@@ -64,6 +65,59 @@ fn errors_name_line_and_column() {
         panic!()
     };
     assert!(curve_beta(&one, false, Norm::Max).is_err());
+}
+
+#[test]
+fn curves_take_one_block_and_say_so_when_given_a_grid() {
+    // Blank lines before, after and repeated at the end are harmless; comment lines never split.
+    let text = "\n\n# c\n0 0\n# still the curve\n1 2.4e-11\n1e3 1E3\n\n\n";
+    let p = parse_curve(text).unwrap();
+    assert_eq!(
+        p,
+        vec![
+            vec![q(0, 1), q(0, 1)],
+            vec![q(1, 1), q(3, 125_000_000_000)],
+            vec![q(1000, 1), q(1000, 1)]
+        ]
+    );
+    assert_eq!(parse_polygon(text).unwrap(), PolygonData::Curve(p));
+    // A blank line between points makes a second block: a grid, refused as a curve (even when the
+    // rows are not equally long, so the message is about blocks, not rows).
+    for text in ["0\n1\n\n2\n3\n", "0\n1\n\n\n2\n"] {
+        let e = parse_curve(text).unwrap_err();
+        assert!(
+            matches!(e, PolygonError::NotACurve { rows: 2, .. }),
+            "{e:?}"
+        );
+    }
+    assert_eq!(
+        parse_curve("0 0\n1 0\n\n1 1\n").unwrap_err().to_string(),
+        "line 4: a blank line starts a second block of points, so this file is a surface grid of 2 rows; a curve takes one block: remove the blank lines between its points"
+    );
+    assert_eq!(
+        parse_curve("# nothing\n\n").unwrap_err(),
+        PolygonError::Empty
+    );
+    let e = parse_curve("0 0\n1 2 3\n").unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "line 2, column 5: point has 3 coordinates, but the first point has 2"
+    );
+    let e = parse_curve("0 0\n1 x\n").unwrap_err().to_string();
+    assert!(e.starts_with("line 2, column 3: coordinate 'x'"), "{e}");
+}
+
+#[test]
+fn the_writer_round_trips_through_the_reader() {
+    let pts = vec![
+        vec![q(0, 1), q(1, 2)],
+        vec![q(-1, 1), q(3, 1)],
+        vec![q(7, 3), q(-5, 8)],
+    ];
+    let text = write_polygon(&pts, &["two lines\nof comments"]);
+    assert_eq!(text, "# two lines\n# of comments\n0 1/2\n-1 3\n7/3 -5/8\n");
+    assert_eq!(parse_curve(&text).unwrap(), pts);
+    assert_eq!(parse_polygon(&text).unwrap(), PolygonData::Curve(pts));
 }
 
 proptest! {
