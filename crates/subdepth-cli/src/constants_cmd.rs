@@ -1,6 +1,7 @@
 //! `subdepth constants`: Table 1 / Table 7 for any scheme, in either mode.
 
 use crate::args::ConstantsArgs;
+use crate::output::{print_json, print_scheme};
 use crate::progress::drive;
 use subdepth_core::Mode;
 use subdepth_core::request::{ConstantsReport, ConstantsRequest};
@@ -15,10 +16,7 @@ pub(crate) fn run(a: &ConstantsArgs) -> Result<(), String> {
     drive("walking residue classes", |b| job.step(b));
     let report = ConstantsReport::new(info, k0, job.result().expect("finished"));
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string(&report).map_err(|e| e.to_string())?
-        );
+        print_json(&report)?;
     } else {
         print_human(&report);
     }
@@ -26,15 +24,7 @@ pub(crate) fn run(a: &ConstantsArgs) -> Result<(), String> {
 }
 
 fn print_human(r: &ConstantsReport) {
-    match &r.scheme.name {
-        Some(n) => println!("scheme: {n}"),
-        None => println!("scheme: hand-typed"),
-    }
-    for (k, v) in &r.scheme.params {
-        println!("  {k} = {v}");
-    }
-    println!("  a0 = ({})", r.scheme.a0.join(", "));
-    println!("  a1 = ({})", r.scheme.a1.join(", "));
+    print_scheme(&r.scheme);
     let how = match r.mode {
         Mode::Sound => {
             "sound: norms of the true difference operator (eq. 15 on the eq-7 mask d); FG = F·G"

@@ -9,6 +9,7 @@ use subdepth_core::depth_request::{DepthReport, DepthRequest, PolygonInput};
 use subdepth_core::polygon::Norm;
 
 use crate::args::{ModeArg, SchemeArgs};
+use crate::output::{print_json, print_scheme};
 use crate::progress::drive;
 
 /// Paper mode's rounding rule.
@@ -135,10 +136,7 @@ pub(crate) fn run(a: &DepthArgs) -> Result<(), String> {
     drive("walking residue classes", |b| job.step(b));
     let report = job.finish().map_err(|e| e.to_string())?;
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string(&report).map_err(|e| e.to_string())?
-        );
+        print_json(&report)?;
     } else {
         print_human(&report);
     }
@@ -146,15 +144,7 @@ pub(crate) fn run(a: &DepthArgs) -> Result<(), String> {
 }
 
 fn print_human(r: &DepthReport) {
-    match &r.scheme.name {
-        Some(n) => println!("scheme: {n}"),
-        None => println!("scheme: hand-typed"),
-    }
-    for (k, v) in &r.scheme.params {
-        println!("  {k} = {v}");
-    }
-    println!("  a0 = ({})", r.scheme.a0.join(", "));
-    println!("  a1 = ({})", r.scheme.a1.join(", "));
+    print_scheme(&r.scheme);
     let what = if r.surface { "surface" } else { "curve" };
     match r.mode {
         Mode::Sound => println!(

@@ -3,6 +3,7 @@
 mod args;
 mod constants_cmd;
 mod depth_cmd;
+mod output;
 mod plot_cmd;
 mod progress;
 mod refine_cmd;

@@ -3,6 +3,8 @@
 use clap::Args;
 use subdepth_core::reproduce::{TableReport, reproduce};
 
+use crate::output::print_json;
+
 /// Arguments of `reproduce`.
 #[derive(Args, Debug)]
 pub(crate) struct ReproduceArgs {
@@ -18,8 +20,7 @@ pub(crate) fn run(a: &ReproduceArgs) -> Result<(), String> {
     let tables = reproduce(a.table);
     if a.json {
         let v = serde_json::json!({ "tables": tables });
-        println!("{}", serde_json::to_string(&v).map_err(|e| e.to_string())?);
-        return Ok(());
+        return print_json(&v);
     }
     for t in &tables {
         print_table(t);

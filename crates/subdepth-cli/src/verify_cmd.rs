@@ -7,10 +7,11 @@ use num_rational::BigRational;
 use subdepth_core::expr::parse_value;
 use subdepth_core::polygon::write_polygon;
 use subdepth_core::request::SchemeInfo;
-use subdepth_core::verify::{DepthCheck, DepthReading, VerifyReport, verify};
+use subdepth_core::verify::{DepthCheck, DepthReading, VerifyOutput, VerifyReport, verify};
 use subdepth_core::worst_case::worst_polygon;
 
 use crate::args::SchemeArgs;
+use crate::output::{print_json, print_scheme};
 
 /// Arguments of `verify`.
 #[derive(Args, Debug)]
@@ -40,13 +41,6 @@ pub(crate) struct VerifyArgs {
     /// values give tighter error enclosures and take longer.
     #[arg(long, value_name = "N", default_value_t = subdepth_core::verify::MAX_DEPTH_POINTS)]
     pub(crate) depth_points: usize,
-}
-
-#[derive(serde::Serialize)]
-struct Output<'a> {
-    scheme: &'a SchemeInfo,
-    #[serde(flatten)]
-    report: &'a VerifyReport,
 }
 
 fn number(name: &str, text: &str) -> Result<BigRational, String> {
@@ -112,15 +106,11 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
     }
 
     if a.json {
-        let out = Output {
-            scheme: &info,
-            report: &report,
-        };
-        println!(
-            "{}",
-            serde_json::to_string(&out).map_err(|e| e.to_string())?
-        );
-        return Ok(());
+        // The same object as the library's `VerifyRequest` answers (`{"scheme", "curve", …}`).
+        return print_json(&VerifyOutput {
+            scheme: info,
+            report,
+        });
     }
     print_human(&info, &report);
     if let Some((p, k0)) = emitted {
@@ -134,15 +124,7 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
 }
 
 fn print_human(info: &SchemeInfo, r: &VerifyReport) {
-    match &info.name {
-        Some(n) => println!("scheme: {n}"),
-        None => println!("scheme: hand-typed"),
-    }
-    for (k, v) in &info.params {
-        println!("  {k} = {v}");
-    }
-    println!("  a0 = ({})", info.a0.join(", "));
-    println!("  a1 = ({})", info.a1.join(", "));
+    print_scheme(&info);
     println!();
     println!("Curves: the worst-case closed polygon refined k0 times with rule (1), exactly");
     println!(
