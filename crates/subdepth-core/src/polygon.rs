@@ -342,14 +342,66 @@ pub fn curve_beta(points: &[Point], closed: bool, n: Norm) -> Result<BigRational
         ));
     }
     check_dims(points.iter())?;
-    let mut best = BigRational::zero();
-    for w in points.windows(2) {
-        best = best.max(diff_norm(&w[0], &w[1], n));
+    Ok(max_edge(points, closed, |a, b| diff_norm(a, b, n)))
+}
+
+/// `max_i dist(p_i, p_{i+1})` over the edges of a polygon (with the closing edge
+/// `p_{n−1} → p_0` when `closed`), `0` for fewer than two points: the β of Theorem 1 here and
+/// [`crate::refine::Polygon::diff_norm`] at every level, in any number type.
+pub(crate) fn max_edge<P, T: PartialOrd + Zero>(
+    points: &[P],
+    closed: bool,
+    dist: impl Fn(&P, &P) -> T,
+) -> T {
+    let n = points.len();
+    let edges = if closed { n } else { n.saturating_sub(1) };
+    let mut best = T::zero();
+    for i in 0..edges {
+        let d = dist(&points[i], &points[(i + 1) % n]);
+        if d > best {
+            best = d;
+        }
     }
-    if closed {
-        best = best.max(diff_norm(&points[points.len() - 1], &points[0], n));
+    best
+}
+
+/// The three edge maxima of Theorem 4 on a `rows × cols` grid (node `(i, j)` is `at(i, j)`),
+/// wrapping in both directions when `closed`: `max dist(p_{i,j}, p_{i+1,j})`,
+/// `max dist(p_{i,j}, p_{i,j+1})` and, as printed, `max dist(p_{i,j+1}, p_{i+1,j+1})`. The β1,
+/// β2, β3 of [`grid_betas`] and [`crate::refine::Grid::diff_norms`] at every level.
+pub(crate) fn max_grid_edges<'a, P: ?Sized + 'a, T: PartialOrd + Zero>(
+    rows: usize,
+    cols: usize,
+    closed: bool,
+    at: impl Fn(usize, usize) -> &'a P,
+    dist: impl Fn(&P, &P) -> T,
+) -> [T; 3] {
+    let (ri, cj) = if closed {
+        (rows, cols)
+    } else {
+        (rows.saturating_sub(1), cols.saturating_sub(1))
+    };
+    let mut out = [T::zero(), T::zero(), T::zero()];
+    let mut upd = |k: usize, d: T| {
+        if d > out[k] {
+            out[k] = d;
+        }
+    };
+    for i in 0..rows {
+        for j in 0..cols {
+            let (i1, j1) = ((i + 1) % rows, (j + 1) % cols);
+            if i < ri {
+                upd(0, dist(at(i, j), at(i1, j)));
+            }
+            if j < cj {
+                upd(1, dist(at(i, j), at(i, j1)));
+            }
+            if i < ri && j < cj {
+                upd(2, dist(at(i, j1), at(i1, j1)));
+            }
+        }
     }
-    Ok(best)
+    out
 }
 
 fn check_dims<'a>(mut pts: impl Iterator<Item = &'a Point>) -> Result<(), PolygonError> {
@@ -404,27 +456,13 @@ pub fn grid_betas(grid: &[Vec<Point>], n: Norm) -> Result<[BigRational; 3], Poly
         ));
     }
     check_dims(grid.iter().flatten())?;
-    let mut b = [
-        BigRational::zero(),
-        BigRational::zero(),
-        BigRational::zero(),
-    ];
-    for i in 0..grid.len() {
-        for j in 0..grid[0].len() {
-            if i + 1 < grid.len() {
-                b[0] = b[0].clone().max(diff_norm(&grid[i][j], &grid[i + 1][j], n));
-            }
-            if j + 1 < grid[0].len() {
-                b[1] = b[1].clone().max(diff_norm(&grid[i][j], &grid[i][j + 1], n));
-            }
-            if i + 1 < grid.len() && j + 1 < grid[0].len() {
-                b[2] = b[2]
-                    .clone()
-                    .max(diff_norm(&grid[i][j + 1], &grid[i + 1][j + 1], n));
-            }
-        }
-    }
-    Ok(b)
+    Ok(max_grid_edges(
+        grid.len(),
+        grid[0].len(),
+        false,
+        |i, j| &grid[i][j],
+        |a, b| diff_norm(a, b, n),
+    ))
 }
 
 /// A point as exact strings (for reports).

@@ -32,6 +32,7 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
 use crate::exact::{Exact, to_f64};
+use crate::polygon::{max_edge, max_grid_edges};
 use crate::scheme::Scheme;
 
 /// The largest number of points (or grid nodes) one level may hold: `2^20`.
@@ -351,16 +352,7 @@ impl<T: Coord> Polygon<T> {
 
     /// `‖Δf^k‖∞ = max_i ‖f_{i+1} − f_i‖∞` (the wrap-around edge included when closed).
     pub fn diff_norm(&self) -> T {
-        let n = self.points.len();
-        let edges = if self.closed { n } else { n.saturating_sub(1) };
-        let mut best = T::zero();
-        for i in 0..edges {
-            let d = dist(&self.points[(i + 1) % n], &self.points[i]);
-            if d > best {
-                best = d;
-            }
-        }
-        best
+        max_edge(&self.points, self.closed, |a, b| dist(b, a))
     }
 }
 
@@ -513,33 +505,13 @@ impl<T: Coord> Grid<T> {
     /// `Δ^1_{i,j} = f_{i+1,j} − f_{i,j}`, `Δ^2_{i,j} = f_{i,j+1} − f_{i,j}`,
     /// `Δ^3_{i,j} = f_{i+1,j+1} − f_{i,j+1}` (wrapping when closed).
     pub fn diff_norms(&self) -> [T; 3] {
-        let (r, c) = (self.rows, self.cols);
-        let (ri, cj) = if self.closed {
-            (r, c)
-        } else {
-            (r.saturating_sub(1), c.saturating_sub(1))
-        };
-        let mut out = [T::zero(), T::zero(), T::zero()];
-        let mut upd = |k: usize, d: T| {
-            if d > out[k] {
-                out[k] = d;
-            }
-        };
-        for i in 0..r {
-            for j in 0..c {
-                if i < ri {
-                    upd(0, dist(self.at((i + 1) % r, j), self.at(i, j)));
-                }
-                if j < cj {
-                    upd(1, dist(self.at(i, (j + 1) % c), self.at(i, j)));
-                }
-                if i < ri && j < cj {
-                    let j1 = (j + 1) % c;
-                    upd(2, dist(self.at((i + 1) % r, j1), self.at(i, j1)));
-                }
-            }
-        }
-        out
+        max_grid_edges(
+            self.rows,
+            self.cols,
+            self.closed,
+            |i, j| self.at(i, j),
+            |a, b| dist(b, a),
+        )
     }
 }
 

@@ -141,3 +141,20 @@ proptest! {
         prop_assert!(&e * &e <= &m * &m * q(3, 1) * q(1_000_001, 1_000_000));
     }
 }
+
+/// β of a file and `‖Δf^0‖∞` of the refinement engine are one computation: they agree exactly,
+/// open and closed, for curves and (open) grids.
+#[test]
+fn beta_is_the_refinement_engines_level_0_difference_norm() {
+    use subdepth_core::refine::{Grid, Polygon};
+    let pts: Vec<Vec<BigRational>> = (0..7i64)
+        .map(|i| vec![q(i * i % 5, 3), q(-i * 7 % 4, 2)])
+        .collect();
+    for closed in [false, true] {
+        let p = Polygon::new(pts.clone(), closed).unwrap();
+        assert_eq!(curve_beta(&pts, closed, Norm::Max).unwrap(), p.diff_norm());
+    }
+    let rows: Vec<Vec<Vec<BigRational>>> = pts.chunks(3).take(2).map(<[_]>::to_vec).collect();
+    let g = Grid::new(2, 3, rows.iter().flatten().cloned().collect(), false).unwrap();
+    assert_eq!(grid_betas(&rows, Norm::Max).unwrap(), g.diff_norms());
+}
