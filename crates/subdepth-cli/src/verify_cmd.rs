@@ -124,7 +124,7 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
 }
 
 fn print_human(info: &SchemeInfo, r: &VerifyReport) {
-    print_scheme(&info);
+    print_scheme(info);
     println!();
     println!("Curves: the worst-case closed polygon refined k0 times with rule (1), exactly");
     println!(
