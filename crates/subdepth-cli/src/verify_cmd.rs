@@ -3,11 +3,9 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use num_rational::BigRational;
-use subdepth_core::expr::parse_value;
 use subdepth_core::polygon::write_polygon;
 use subdepth_core::request::SchemeInfo;
-use subdepth_core::verify::{DepthCheck, DepthReading, VerifyOutput, VerifyReport, verify};
+use subdepth_core::verify::{DepthCheck, DepthReading, VerifyOutput, VerifyReport, VerifyRequest};
 use subdepth_core::worst_case::worst_polygon;
 
 use crate::args::SchemeArgs;
@@ -43,24 +41,20 @@ pub(crate) struct VerifyArgs {
     pub(crate) depth_points: usize,
 }
 
-fn number(name: &str, text: &str) -> Result<BigRational, String> {
-    parse_value(text).map_err(|e| format!("--{name} '{text}': {e}"))
-}
-
 pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
-    let (s, info) = a.scheme.spec()?.resolve().map_err(|e| e.to_string())?;
-    let be = match (&a.beta, &a.eps) {
-        (Some(b), Some(e)) => Some((number("beta", b)?, number("eps", e)?)),
-        _ => None,
+    // The library's request does the scheme, the numbers and the checks, as for `depth`.
+    let req = VerifyRequest {
+        scheme: a.scheme.spec()?,
+        k0: Some(a.k0),
+        surface: a.surface,
+        beta: a.beta.clone(),
+        eps: a.eps.clone(),
+        depth_points: Some(a.depth_points),
     };
-    let report = verify(
-        &s,
-        a.k0,
-        a.surface,
-        be.as_ref().map(|(b, e)| (b, e)),
-        a.depth_points,
-    )
-    .map_err(|e| e.to_string())?;
+    let VerifyOutput {
+        scheme: info,
+        report,
+    } = req.run().map_err(|e| e.to_string())?;
 
     let mut emitted = None;
     if let Some(path) = &a.emit_polygon {
@@ -69,6 +63,7 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
             .iter()
             .find(|c| !c.paper_is_bound)
             .map_or(a.k0, |c| c.k0);
+        let (s, _) = req.scheme.resolve().map_err(|e| e.to_string())?;
         let w = worst_polygon(&s, k0).map_err(|e| e.to_string())?;
         let name = info.name.clone().unwrap_or_else(|| {
             format!(

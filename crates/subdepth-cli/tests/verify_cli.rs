@@ -214,6 +214,13 @@ fn verify_accepts_hand_typed_rules() {
     let (code, _, err) = run(&["verify", "--scheme", "dlm3", "--beta", "0.1", "--eps", "-1"]);
     assert_eq!(code, 2);
     assert!(err.contains("eps must be positive"), "{err}");
+    // Numbers are read as `depth` reads them: the error names the field and the text.
+    let (code, _, err) = run(&[
+        "verify", "--scheme", "dlm3", "--beta", "1/", "--eps", "1e-3",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: beta '1/': "), "{err}");
+    assert_eq!(err.lines().count(), 1);
 }
 
 /// The depth claims `verify` checks are the numbers `depth` prints: the paper's `k` (blocks, nearest

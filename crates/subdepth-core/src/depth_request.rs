@@ -44,9 +44,8 @@ use crate::constants::{Constants, ConstantsJob, Mode, Which};
 use crate::convolution::JobStatus;
 use crate::depth::{Rounding, SoundTail, paper_depth};
 use crate::exact::Exact;
-use crate::expr::parse_value;
 use crate::polygon::{Norm, PolygonData, curve_beta, grid_betas, parse_curve, parse_polygon};
-use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec};
+use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec, parse_num};
 
 /// A control polygon given inline.
 #[derive(Clone, Debug, PartialEq)]
@@ -143,10 +142,6 @@ pub struct DepthReport {
     pub prefactor: Exact,
     /// Rows `k0 = 1..=K`.
     pub rows: Vec<DepthRow>,
-}
-
-fn parse_num(what: &str, text: &str) -> Result<BigRational, RequestError> {
-    parse_value(text).map_err(|e| RequestError::Invalid(format!("{what} '{text}': {e}")))
 }
 
 fn parse_points(p: &[Vec<String>]) -> Result<Vec<Vec<BigRational>>, RequestError> {

@@ -98,6 +98,13 @@ pub enum RequestError {
     Invalid(String),
 }
 
+/// A numeric request field (`beta`, `eps`, a coordinate) as an exact value, the error naming the
+/// field and the text: the one number reader of the depth and verification requests.
+pub(crate) fn parse_num(what: &str, text: &str) -> Result<num_rational::BigRational, RequestError> {
+    crate::expr::parse_value(text)
+        .map_err(|e| RequestError::Invalid(format!("{what} '{text}': {e}")))
+}
+
 impl SchemeSpec {
     /// Builds the scheme this spec names.
     ///

@@ -371,10 +371,7 @@ impl VerifyRequest {
     pub fn run(&self) -> Result<VerifyOutput, crate::request::RequestError> {
         use crate::request::RequestError;
         let (s, scheme) = self.scheme.resolve()?;
-        let num = |name: &str, t: &str| {
-            crate::expr::parse_value(t)
-                .map_err(|e| RequestError::Invalid(format!("{name} '{t}': {e}")))
-        };
+        let num = crate::request::parse_num;
         let be = match (&self.beta, &self.eps) {
             (Some(b), Some(e)) => Some((num("beta", b)?, num("eps", e)?)),
             (None, None) => None,
