@@ -122,6 +122,23 @@ pub fn gamma(s: &Scheme) -> BigRational {
     g0.max(g1)
 }
 
+/// `A_e = Σ_m |a_{e,m}|` for `e = 0, 1`: the ∞-norms of the two rules of eq. (1).
+pub fn rule_abs_sums(s: &Scheme) -> [BigRational; 2] {
+    [abs_sum(s.a0()), abs_sum(s.a1())]
+}
+
+/// `max_e Σ_m |a_{e,m}|`: the norm `‖S_a‖∞` of rule (1) itself.
+///
+/// ```
+/// use subdepth_core::{presets::preset, bounds::rule_norm};
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// assert_eq!(rule_norm(&s).to_string(), "1"); // (3/4, 1/4) and (1/4, 3/4)
+/// ```
+pub fn rule_norm(s: &Scheme) -> BigRational {
+    let [a0, a1] = rule_abs_sums(s);
+    a0.max(a1)
+}
+
 /// Theorem 4's η1..η4, τ1..τ4, ξ1..ξ4 and their maxima η, τ, ξ (read as in the module docs).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SurfaceCoefficients {
@@ -152,7 +169,6 @@ impl SurfaceCoefficients {
         let t = s.t();
         let [at0, at1] = a_tilde(s);
         let sr = |e: usize| abs_sum(&s.rule(e)[1..]);
-        let am = |e: usize| abs_sum(s.rule(e));
         let tq = |v: &Vec<BigRational>| -> BigRational {
             if t >= 2 {
                 abs_sum(&v[1..t])
@@ -160,7 +176,8 @@ impl SurfaceCoefficients {
                 BigRational::zero()
             }
         };
-        let (s0, s1, a0, a1) = (sr(0), sr(1), am(0), am(1));
+        let [a0, a1] = rule_abs_sums(s);
+        let (s0, s1) = (sr(0), sr(1));
         let (t0, t1) = (tq(&at0), tq(&at1));
         let a00 = s.a0()[0].abs();
         let a10 = s.a1()[0].abs();
@@ -214,7 +231,7 @@ impl SurfaceCoefficients {
 /// ```
 pub fn sound_surface_factor(s: &Scheme, beta1: &BigRational, beta2: &BigRational) -> BigRational {
     let g = a_tilde_sums(s);
-    let a = [abs_sum(s.a0()), abs_sum(s.a1())];
+    let a = rule_abs_sums(s);
     let mut best = BigRational::zero();
     for e1 in 0..2 {
         for e2 in 0..2 {

@@ -31,9 +31,9 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::One;
 
-use crate::bounds::gamma;
+use crate::bounds::{gamma, rule_norm};
 use crate::constants::{Mode, curve_constants, surface_constants};
-use crate::refine::{Coord, Grid, Polygon, rule_norm};
+use crate::refine::{Coord, Grid, Polygon};
 use crate::scheme::Scheme;
 
 /// The largest `k0` tried for the tail factor.

@@ -575,14 +575,6 @@ pub fn refine_grid<T: Coord>(
     Ok(out)
 }
 
-/// `max_e Σ_m |a_{e,m}|`: the norm `‖S_a‖∞` of rule (1) itself.
-pub fn rule_norm(s: &Scheme) -> BigRational {
-    (0..2)
-        .map(|e| s.rule(e).iter().map(|x| x.abs()).sum::<BigRational>())
-        .max()
-        .expect("two rules")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
