@@ -1,21 +1,11 @@
 //! The `subdepth` binary: JSON contract, exit codes, one-line errors, and no panic on any input.
 
-use std::process::Command;
+mod common;
 
 use proptest::prelude::*;
 use serde_json::Value;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_subdepth"))
-        .args(args)
-        .output()
-        .expect("run subdepth");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::run;
 
 fn exact_d(json: &Value) -> Vec<String> {
     json["curve"]

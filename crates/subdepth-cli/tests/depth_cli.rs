@@ -1,18 +1,8 @@
 //! `subdepth depth`, `reproduce` and `plot`: exit codes, one-line errors, JSON shapes.
 
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_subdepth"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::{run, tmp_path};
 
 fn one_line_error(args: &[&str], needle: &str) {
     let (code, out, err) = run(args);
@@ -23,9 +13,7 @@ fn one_line_error(args: &[&str], needle: &str) {
 }
 
 fn tmp(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("subdepth-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
+    let p = tmp_path(name);
     std::fs::write(&p, text).unwrap();
     p
 }

@@ -1,24 +1,8 @@
 //! `subdepth verify` and `subdepth refine` end to end.
 
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_subdepth"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("subdepth-verify-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+use common::{run, tmp_path};
 
 #[test]
 fn dlm3_k0_5_states_which_paper_constants_are_not_bounds() {
@@ -69,7 +53,7 @@ fn verify_json_has_the_contract_shape() {
 
 #[test]
 fn emitted_polygon_refines_to_the_attained_ratio() {
-    let file = tmp("dlm3.txt");
+    let file = tmp_path("dlm3.txt");
     let (code, _, err) = run(&[
         "verify",
         "--scheme",
@@ -103,7 +87,7 @@ fn emitted_polygon_refines_to_the_attained_ratio() {
 
 #[test]
 fn refine_formats_and_errors() {
-    let file = tmp("square.txt");
+    let file = tmp_path("square.txt");
     std::fs::write(&file, "# square\n0, 0\n1 0\n1,1\n0 1\n").unwrap();
     let f = file.to_str().unwrap();
     let (code, out, _) = run(&[
