@@ -64,7 +64,8 @@ pub(crate) struct DepthArgs {
     )]
     pub(crate) beta: Option<String>,
     /// A control polygon file: one point per line, coordinates separated by commas or spaces,
-    /// `#` comments; a surface grid has its rows separated by blank lines.
+    /// `#` comments; a curve is one block of points, a surface grid has its rows separated by
+    /// blank lines.
     #[arg(long, value_name = "FILE")]
     pub(crate) polygon: Option<PathBuf>,
     /// The polygon is closed (β also measures the closing edge).
