@@ -168,7 +168,7 @@ fn bad_input_gives_one_line_errors() {
             "--eps",
             "1e-3",
         ],
-        "line 4: a blank line starts a second block of points, so this file is a surface grid of 2 rows",
+        "line 4: a blank line starts a second block of points, so this file is a surface grid of 2 rows; a curve takes one block: remove the blank lines between its points, or add surface for a surface",
     );
     let empty = tmp("empty.txt", "# nothing\n\n");
     one_line_error(

@@ -44,7 +44,9 @@ use crate::constants::{Constants, ConstantsJob, Mode, Which};
 use crate::convolution::JobStatus;
 use crate::depth::{Rounding, SoundTail, paper_depth};
 use crate::exact::Exact;
-use crate::polygon::{Norm, PolygonData, curve_beta, grid_betas, parse_curve, parse_polygon};
+use crate::polygon::{
+    Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
+};
 use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec, parse_num};
 
 /// A control polygon given inline.
@@ -188,7 +190,7 @@ impl DepthRequest {
                 Ok(b)
             }
         };
-        let poly_err = |e: crate::polygon::PolygonError| RequestError::Invalid(e.to_string());
+        let poly_err = |e: PolygonError| RequestError::Invalid(e.to_string());
         if let Some(b) = &self.beta {
             let b = check(parse_num("beta", b)?)?;
             return Ok(if self.surface {
@@ -213,7 +215,12 @@ impl DepthRequest {
             // A curve's text must be one block (a blank line between points is refused with
             // the line where the second block starts); a surface's is parsed as a grid.
             PolygonInput::Text(t) if !self.surface => {
-                PolygonData::Curve(parse_curve(t).map_err(poly_err)?)
+                PolygonData::Curve(parse_curve(t).map_err(|e| match e {
+                    PolygonError::NotACurve { .. } => {
+                        RequestError::Invalid(format!("{e}, or add surface for a surface"))
+                    }
+                    e => poly_err(e),
+                })?)
             }
             PolygonInput::Text(t) => parse_polygon(t).map_err(poly_err)?,
             PolygonInput::Curve(p) => PolygonData::Curve(parse_points(p)?),
