@@ -3,13 +3,13 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use num_rational::BigRational;
-use subdepth_core::polygon_file::{parse_number, write_polygon};
+use subdepth_core::polygon::write_polygon;
 use subdepth_core::request::SchemeInfo;
-use subdepth_core::verify::{DepthCheck, DepthReading, VerifyReport, verify};
+use subdepth_core::verify::{DepthCheck, DepthReading, VerifyOutput, VerifyReport, VerifyRequest};
 use subdepth_core::worst_case::worst_polygon;
 
 use crate::args::SchemeArgs;
+use crate::output::{print_json, print_scheme};
 
 /// Arguments of `verify`.
 #[derive(Args, Debug)]
@@ -41,31 +41,20 @@ pub(crate) struct VerifyArgs {
     pub(crate) depth_points: usize,
 }
 
-#[derive(serde::Serialize)]
-struct Output<'a> {
-    scheme: &'a SchemeInfo,
-    #[serde(flatten)]
-    report: &'a VerifyReport,
-}
-
-fn number(name: &str, text: &str) -> Result<BigRational, String> {
-    parse_number(text).map_err(|e| format!("--{name} '{text}': {e}"))
-}
-
 pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
-    let (s, info) = a.scheme.spec()?.resolve().map_err(|e| e.to_string())?;
-    let be = match (&a.beta, &a.eps) {
-        (Some(b), Some(e)) => Some((number("beta", b)?, number("eps", e)?)),
-        _ => None,
+    // The library's request does the scheme, the numbers and the checks, as for `depth`.
+    let req = VerifyRequest {
+        scheme: a.scheme.spec()?,
+        k0: Some(a.k0),
+        surface: a.surface,
+        beta: a.beta.clone(),
+        eps: a.eps.clone(),
+        depth_points: Some(a.depth_points),
     };
-    let report = verify(
-        &s,
-        a.k0,
-        a.surface,
-        be.as_ref().map(|(b, e)| (b, e)),
-        a.depth_points,
-    )
-    .map_err(|e| e.to_string())?;
+    let VerifyOutput {
+        scheme: info,
+        report,
+    } = req.run().map_err(|e| e.to_string())?;
 
     let mut emitted = None;
     if let Some(path) = &a.emit_polygon {
@@ -74,6 +63,7 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
             .iter()
             .find(|c| !c.paper_is_bound)
             .map_or(a.k0, |c| c.k0);
+        let (s, _) = req.scheme.resolve().map_err(|e| e.to_string())?;
         let w = worst_polygon(&s, k0).map_err(|e| e.to_string())?;
         let name = info.name.clone().unwrap_or_else(|| {
             format!(
@@ -111,15 +101,11 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
     }
 
     if a.json {
-        let out = Output {
-            scheme: &info,
-            report: &report,
-        };
-        println!(
-            "{}",
-            serde_json::to_string(&out).map_err(|e| e.to_string())?
-        );
-        return Ok(());
+        // The same object as the library's `VerifyRequest` answers (`{"scheme", "curve", …}`).
+        return print_json(&VerifyOutput {
+            scheme: info,
+            report,
+        });
     }
     print_human(&info, &report);
     if let Some((p, k0)) = emitted {
@@ -133,15 +119,7 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
 }
 
 fn print_human(info: &SchemeInfo, r: &VerifyReport) {
-    match &info.name {
-        Some(n) => println!("scheme: {n}"),
-        None => println!("scheme: hand-typed"),
-    }
-    for (k, v) in &info.params {
-        println!("  {k} = {v}");
-    }
-    println!("  a0 = ({})", info.a0.join(", "));
-    println!("  a1 = ({})", info.a1.join(", "));
+    print_scheme(info);
     println!();
     println!("Curves: the worst-case closed polygon refined k0 times with rule (1), exactly");
     println!(

@@ -1,24 +1,8 @@
 //! `subdepth verify` and `subdepth refine` end to end.
 
-use std::process::Command;
+mod common;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_subdepth"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("subdepth-verify-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+use common::{run, tmp_path};
 
 #[test]
 fn dlm3_k0_5_states_which_paper_constants_are_not_bounds() {
@@ -69,7 +53,7 @@ fn verify_json_has_the_contract_shape() {
 
 #[test]
 fn emitted_polygon_refines_to_the_attained_ratio() {
-    let file = tmp("dlm3.txt");
+    let file = tmp_path("dlm3.txt");
     let (code, _, err) = run(&[
         "verify",
         "--scheme",
@@ -103,7 +87,7 @@ fn emitted_polygon_refines_to_the_attained_ratio() {
 
 #[test]
 fn refine_formats_and_errors() {
-    let file = tmp("square.txt");
+    let file = tmp_path("square.txt");
     std::fs::write(&file, "# square\n0, 0\n1 0\n1,1\n0 1\n").unwrap();
     let f = file.to_str().unwrap();
     let (code, out, _) = run(&[
@@ -147,6 +131,24 @@ fn refine_formats_and_errors() {
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("line 3, column 5"), "{err}");
+    assert_eq!(err.lines().count(), 1);
+
+    // A blank line between points makes a surface grid: refine takes curves and says so.
+    std::fs::write(&file, "\n0 0\n1 0\n\n1 1\n0 1\n\n").unwrap();
+    let (code, _, err) = run(&[
+        "refine",
+        "--scheme",
+        "chaikin",
+        "--polygon",
+        f,
+        "--levels",
+        "1",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("line 5: a blank line starts a second block of points, so this file is a surface grid of 2 rows"),
+        "{err}"
+    );
     assert_eq!(err.lines().count(), 1);
 
     std::fs::write(&file, "0\n1\n").unwrap();
@@ -196,4 +198,50 @@ fn verify_accepts_hand_typed_rules() {
     let (code, _, err) = run(&["verify", "--scheme", "dlm3", "--beta", "0.1", "--eps", "-1"]);
     assert_eq!(code, 2);
     assert!(err.contains("eps must be positive"), "{err}");
+    // Numbers are read as `depth` reads them: the error names the field and the text.
+    let (code, _, err) = run(&[
+        "verify", "--scheme", "dlm3", "--beta", "1/", "--eps", "1e-3",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: beta '1/': "), "{err}");
+    assert_eq!(err.lines().count(), 1);
+}
+
+/// The depth claims `verify` checks are the numbers `depth` prints: the paper's `k` (blocks, nearest
+/// rounding) and the sound depth (steps), row by row, including the rows without a depth.
+#[test]
+fn verify_depth_claims_are_the_numbers_depth_prints() {
+    for scheme in ["dlm3", "chaikin"] {
+        let common = [
+            "--scheme", scheme, "--k0", "4", "--beta", "0.1", "--eps", "2.4e-11",
+        ];
+        let mut args = vec!["verify", "--json", "--depth-points", "64"];
+        args.extend(common);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let rows = v["depth"]["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), 4);
+        for (mode, field) in [("paper", "paper_depth"), ("sound", "sound_depth")] {
+            let mut args = vec!["depth", "--json", "--mode", mode];
+            args.extend(common);
+            let (code, out, err) = run(&args);
+            assert_eq!(code, 0, "{err}");
+            let d: serde_json::Value = serde_json::from_str(&out).unwrap();
+            let depth_rows = d["rows"].as_array().unwrap();
+            assert_eq!(depth_rows.len(), 4);
+            for (r, dr) in rows.iter().zip(depth_rows) {
+                assert_eq!(r["k0"], dr["k0"]);
+                assert_eq!(
+                    r[field], dr["depths"][0]["k"],
+                    "{scheme} {mode} k0 = {}",
+                    r["k0"]
+                );
+            }
+            if scheme == "dlm3" && mode == "sound" {
+                // Sound D_1 = 3/2, D_2 = 1: no depth in rows 1 and 2, in both commands.
+                assert!(rows[0][field].is_null() && rows[1][field].is_null());
+            }
+        }
+    }
 }

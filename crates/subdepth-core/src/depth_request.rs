@@ -44,9 +44,10 @@ use crate::constants::{Constants, ConstantsJob, Mode, Which};
 use crate::convolution::JobStatus;
 use crate::depth::{Rounding, SoundTail, paper_depth};
 use crate::exact::Exact;
-use crate::expr::parse_value;
-use crate::polygon::{Norm, PolygonData, curve_beta, grid_betas, parse_polygon};
-use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec};
+use crate::polygon::{
+    Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
+};
+use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec, parse_num};
 
 /// A control polygon given inline.
 #[derive(Clone, Debug, PartialEq)]
@@ -145,10 +146,6 @@ pub struct DepthReport {
     pub rows: Vec<DepthRow>,
 }
 
-fn parse_num(what: &str, text: &str) -> Result<BigRational, RequestError> {
-    parse_value(text).map_err(|e| RequestError::Invalid(format!("{what} '{text}': {e}")))
-}
-
 fn parse_points(p: &[Vec<String>]) -> Result<Vec<Vec<BigRational>>, RequestError> {
     p.iter()
         .enumerate()
@@ -193,7 +190,7 @@ impl DepthRequest {
                 Ok(b)
             }
         };
-        let poly_err = |e: crate::polygon::PolygonError| RequestError::Invalid(e.to_string());
+        let poly_err = |e: PolygonError| RequestError::Invalid(e.to_string());
         if let Some(b) = &self.beta {
             let b = check(parse_num("beta", b)?)?;
             return Ok(if self.surface {
@@ -215,6 +212,16 @@ impl DepthRequest {
             return Ok(Betas::Surface([v[0].clone(), v[1].clone(), v[2].clone()]));
         }
         let data = match self.polygon.as_ref().expect("one given") {
+            // A curve's text must be one block (a blank line between points is refused with
+            // the line where the second block starts); a surface's is parsed as a grid.
+            PolygonInput::Text(t) if !self.surface => {
+                PolygonData::Curve(parse_curve(t).map_err(|e| match e {
+                    PolygonError::NotACurve { .. } => {
+                        RequestError::Invalid(format!("{e}, or add surface for a surface"))
+                    }
+                    e => poly_err(e),
+                })?)
+            }
             PolygonInput::Text(t) => parse_polygon(t).map_err(poly_err)?,
             PolygonInput::Curve(p) => PolygonData::Curve(parse_points(p)?),
             PolygonInput::Grid(g) => PolygonData::Grid(

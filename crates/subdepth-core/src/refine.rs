@@ -32,6 +32,7 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
 use crate::exact::{Exact, to_f64};
+use crate::polygon::{max_edge, max_grid_edges};
 use crate::scheme::Scheme;
 
 /// The largest number of points (or grid nodes) one level may hold: `2^20`.
@@ -351,16 +352,7 @@ impl<T: Coord> Polygon<T> {
 
     /// `‖Δf^k‖∞ = max_i ‖f_{i+1} − f_i‖∞` (the wrap-around edge included when closed).
     pub fn diff_norm(&self) -> T {
-        let n = self.points.len();
-        let edges = if self.closed { n } else { n.saturating_sub(1) };
-        let mut best = T::zero();
-        for i in 0..edges {
-            let d = dist(&self.points[(i + 1) % n], &self.points[i]);
-            if d > best {
-                best = d;
-            }
-        }
-        best
+        max_edge(&self.points, self.closed, |a, b| dist(b, a))
     }
 }
 
@@ -513,33 +505,13 @@ impl<T: Coord> Grid<T> {
     /// `Δ^1_{i,j} = f_{i+1,j} − f_{i,j}`, `Δ^2_{i,j} = f_{i,j+1} − f_{i,j}`,
     /// `Δ^3_{i,j} = f_{i+1,j+1} − f_{i,j+1}` (wrapping when closed).
     pub fn diff_norms(&self) -> [T; 3] {
-        let (r, c) = (self.rows, self.cols);
-        let (ri, cj) = if self.closed {
-            (r, c)
-        } else {
-            (r.saturating_sub(1), c.saturating_sub(1))
-        };
-        let mut out = [T::zero(), T::zero(), T::zero()];
-        let mut upd = |k: usize, d: T| {
-            if d > out[k] {
-                out[k] = d;
-            }
-        };
-        for i in 0..r {
-            for j in 0..c {
-                if i < ri {
-                    upd(0, dist(self.at((i + 1) % r, j), self.at(i, j)));
-                }
-                if j < cj {
-                    upd(1, dist(self.at(i, (j + 1) % c), self.at(i, j)));
-                }
-                if i < ri && j < cj {
-                    let j1 = (j + 1) % c;
-                    upd(2, dist(self.at((i + 1) % r, j1), self.at(i, j1)));
-                }
-            }
-        }
-        out
+        max_grid_edges(
+            self.rows,
+            self.cols,
+            self.closed,
+            |i, j| self.at(i, j),
+            |a, b| dist(b, a),
+        )
     }
 }
 
@@ -603,52 +575,10 @@ pub fn refine_grid<T: Coord>(
     Ok(out)
 }
 
-/// Theorem 1's `γ = max(Σ_{j<t} |ã_{0,j}|, Σ_{j<t} |ã_{1,j}|)` with `ã_{0,j} = Σ_{i>j} a_{0,i}`,
-/// `ã_{1,0} = Σ_{i≥1} a_{1,i} − 1/2`, `ã_{1,j} = Σ_{i>j} a_{1,i}` (`j ≥ 1`).
-///
-/// It is the best constant of `‖F^{k+1} − F^k‖∞ ≤ γ ‖Δf^k‖∞` for the parametrisation of the
-/// module docs: `f^{k+1}_{2i} − f^k_i = Σ_j ã_{0,j} Δf^k_{i+j}` and
-/// `f^{k+1}_{2i+1} − (f^k_i + f^k_{i+1})/2 = Σ_j ã_{1,j} Δf^k_{i+j}`.
-///
-/// ```
-/// use subdepth_core::{presets::preset, refine::gamma};
-/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
-/// assert_eq!(gamma(&s).to_string(), "1/4");
-/// ```
-pub fn gamma(s: &Scheme) -> BigRational {
-    let t = s.t();
-    let half = BigRational::new(1.into(), 2.into());
-    let mut best = BigRational::zero();
-    for e in 0..2 {
-        let a = s.rule(e);
-        let mut sum = BigRational::zero();
-        // `j < t` as printed; for `t = 0` the odd row still has its `j = 0` term (−1/2), without
-        // which the identity below fails (`f^{k+1}_{2i+1} − (f_i + f_{i+1})/2 = −Δf_i / 2`).
-        for j in 0..t.max(1) {
-            let mut tail: BigRational = a[j + 1..].iter().sum();
-            if e == 1 && j == 0 {
-                tail -= &half;
-            }
-            sum += tail.abs();
-        }
-        if sum > best {
-            best = sum;
-        }
-    }
-    best
-}
-
-/// `max_e Σ_m |a_{e,m}|`: the norm `‖S_a‖∞` of rule (1) itself.
-pub fn rule_norm(s: &Scheme) -> BigRational {
-    (0..2)
-        .map(|e| s.rule(e).iter().map(|x| x.abs()).sum::<BigRational>())
-        .max()
-        .expect("two rules")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bounds::gamma;
     use crate::measure::measure_curve;
 
     fn q(n: i64, d: i64) -> BigRational {
