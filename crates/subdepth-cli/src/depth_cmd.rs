@@ -9,6 +9,7 @@ use subdepth_core::depth_request::{DepthReport, DepthRequest, PolygonInput};
 use subdepth_core::polygon::Norm;
 
 use crate::args::{ModeArg, SchemeArgs};
+use crate::output::{print_json, print_scheme};
 use crate::progress::drive;
 
 /// Paper mode's rounding rule.
@@ -63,7 +64,8 @@ pub(crate) struct DepthArgs {
     )]
     pub(crate) beta: Option<String>,
     /// A control polygon file: one point per line, coordinates separated by commas or spaces,
-    /// `#` comments; a surface grid has its rows separated by blank lines.
+    /// `#` comments; a curve is one block of points, a surface grid has its rows separated by
+    /// blank lines.
     #[arg(long, value_name = "FILE")]
     pub(crate) polygon: Option<PathBuf>,
     /// The polygon is closed (β also measures the closing edge).
@@ -135,10 +137,7 @@ pub(crate) fn run(a: &DepthArgs) -> Result<(), String> {
     drive("walking residue classes", |b| job.step(b));
     let report = job.finish().map_err(|e| e.to_string())?;
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string(&report).map_err(|e| e.to_string())?
-        );
+        print_json(&report)?;
     } else {
         print_human(&report);
     }
@@ -146,15 +145,7 @@ pub(crate) fn run(a: &DepthArgs) -> Result<(), String> {
 }
 
 fn print_human(r: &DepthReport) {
-    match &r.scheme.name {
-        Some(n) => println!("scheme: {n}"),
-        None => println!("scheme: hand-typed"),
-    }
-    for (k, v) in &r.scheme.params {
-        println!("  {k} = {v}");
-    }
-    println!("  a0 = ({})", r.scheme.a0.join(", "));
-    println!("  a1 = ({})", r.scheme.a1.join(", "));
+    print_scheme(&r.scheme);
     let what = if r.surface { "surface" } else { "curve" };
     match r.mode {
         Mode::Sound => println!(
