@@ -242,7 +242,7 @@ await attempt("large K computes in slices of at most 16 ms per frame", async () 
     return { status: "timeout", frames, running };
   });
   console.log(`  large K: ${JSON.stringify(r)}`);
-  // The page budgets 8 ms of walking per frame. The wall clock also counts the time the OS
+  // The page budgets 6 ms of walking per frame. The wall clock also counts the time the OS
   // gives to other processes, so a single slice on a loaded machine may read longer: 90 % of the
   // slices must stay under 16 ms and none may take a long stall (100 ms). The depth report's
   // final assembly (the core's DepthJob::finish, one call) is reported apart, not checked.

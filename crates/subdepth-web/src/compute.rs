@@ -7,13 +7,14 @@ use subdepth_core::request::{ConstantsReport, ConstantsRequest, SchemeInfo};
 use web_time::{Duration, Instant};
 
 /// Time spent computing per frame (the rest of a 16 ms frame is for drawing).
-pub const FRAME_BUDGET: Duration = Duration::from_millis(8);
+pub const FRAME_BUDGET: Duration = Duration::from_millis(6);
 
-/// Keeps one `step` around a millisecond, so that a frame's budget is never overshot by much.
+/// Keeps one `step` around half a millisecond, so that a frame's budget is never overshot by
+/// much.
 pub fn adapt_chunk(chunk: &mut u64, took: Duration) {
-    if took < Duration::from_micros(500) {
+    if took < Duration::from_micros(250) {
         *chunk = (*chunk * 2).min(1 << 20);
-    } else if took > Duration::from_millis(2) {
+    } else if took > Duration::from_millis(1) {
         *chunk = (*chunk / 2).max(16);
     }
 }
