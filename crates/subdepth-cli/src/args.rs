@@ -25,7 +25,7 @@ pub(crate) enum Command {
     Reproduce(crate::reproduce_cmd::ReproduceArgs),
     /// Plot depth against ε (log axis), one line per k0, sound solid and paper dashed.
     Plot(crate::plot_cmd::PlotArgs),
-    /// Check the paper's constants against worst-case polygons refined for real (issue 4).
+    /// Check the paper's constants against worst-case polygons refined for real.
     Verify(crate::verify_cmd::VerifyArgs),
     /// Refine a polygon from a file with rule (1); points per level as csv, json or svg.
     Refine(crate::refine_cmd::RefineArgs),
