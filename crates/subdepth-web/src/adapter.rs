@@ -1,4 +1,4 @@
-//! The seam where the depth table (issue 3) and the refinement view (issue 4) plug in.
+//! The seam where the depth table and the refinement view plug in.
 //!
 //! The UI asks this module only, and reads the depth report through its JSON (the shape of
 //! `subdepth depth --json`), so it never depends on the core's report types: the depth table

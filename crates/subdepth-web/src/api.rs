@@ -32,7 +32,7 @@ pub fn constants_json(request: &str) -> String {
     }
 }
 
-/// Runs a depth request (issue 3's `DepthRequest`) given as JSON; see [`crate::adapter`].
+/// Runs a depth request (the core's `DepthRequest`) given as JSON; see [`crate::adapter`].
 pub fn depth_json(request: &str) -> String {
     crate::adapter::depth_json(request)
 }
