@@ -17,14 +17,21 @@ step "cargo clippy (native, all targets, -D warnings)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
 step "cargo test (workspace: unit, integration, property and doc tests)"
-cargo test --workspace --locked
+LOG="$(mktemp)"
+trap 'rm -f "$LOG"' EXIT
+cargo test --workspace --locked 2>&1 | tee "$LOG"
+passed=$(sed -n 's/^test result: [a-zA-Z]*\. \([0-9]*\) passed; \([0-9]*\) failed.*/\1/p' "$LOG" | awk '{s+=$1} END {print s+0}')
+failed=$(sed -n 's/^test result: [a-zA-Z]*\. \([0-9]*\) passed; \([0-9]*\) failed.*/\2/p' "$LOG" | awk '{s+=$1} END {print s+0}')
 
 step "cargo doc (no warnings)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked --quiet
 
 if [ -x scripts/test-browser.sh ]; then
   step "web: wasm build, clippy for wasm32, browser test"
-  scripts/test-browser.sh
+  scripts/test-browser.sh 2>&1 | tee "$LOG"
+  line=$(grep -E '^[0-9]+ passed, [0-9]+ failed' "$LOG" | tail -n 1)
+  passed=$((passed + ${line%% passed*}))
 fi
 
 step "all tests passed"
+echo "${passed} passed, ${failed} failed"
