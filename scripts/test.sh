@@ -30,7 +30,7 @@ if [ -x scripts/test-browser.sh ]; then
   step "web: wasm build, clippy for wasm32, browser test"
   scripts/test-browser.sh 2>&1 | tee "$LOG"
   line=$(grep -E '^[0-9]+ passed, [0-9]+ failed' "$LOG" | tail -n 1)
-  passed=$((passed + ${line%% passed*}))
+  if [ -n "$line" ]; then passed=$((passed + ${line%% passed*})); fi
 fi
 
 step "all tests passed"
