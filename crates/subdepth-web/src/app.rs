@@ -647,25 +647,7 @@ impl CalcApp {
         };
         let table = export::constants_table(&report, self.settings.kind);
         ui.strong(&table.caption);
-        egui::ScrollArea::horizontal()
-            .id_salt("constants-scroll")
-            .show(ui, |ui| {
-                egui::Grid::new("constants")
-                    .striped(true)
-                    .num_columns(table.header.len())
-                    .show(ui, |ui| {
-                        for h in &table.header {
-                            ui.strong(h);
-                        }
-                        ui.end_row();
-                        for r in &table.rows {
-                            for c in r {
-                                ui.label(c);
-                            }
-                            ui.end_row();
-                        }
-                    });
-            });
+        show_table(ui, "constants", &table);
         let fc = match self.settings.kind {
             Kind::Curve => report.first_contractive.curve,
             Kind::Surface => report.first_contractive.surface,
@@ -717,25 +699,7 @@ impl CalcApp {
             "γ = {}, β = {}; {} mode: k counts {}. A cell reads k × k0 = steps in paper mode.",
             view.gamma, view.beta, view.mode, view.k_counts
         ));
-        egui::ScrollArea::horizontal()
-            .id_salt("depth-scroll")
-            .show(ui, |ui| {
-                egui::Grid::new("depth")
-                    .striped(true)
-                    .num_columns(table.header.len())
-                    .show(ui, |ui| {
-                        for h in &table.header {
-                            ui.strong(h);
-                        }
-                        ui.end_row();
-                        for r in &table.rows {
-                            for c in r {
-                                ui.label(c);
-                            }
-                            ui.end_row();
-                        }
-                    });
-            });
+        show_table(ui, "depth", &table);
         ui.horizontal_wrapped(|ui| {
             let ctx = ui.ctx().clone();
             if ui.button("Copy depth CSV").clicked() {
@@ -1078,4 +1042,27 @@ fn short_decimal(x: f64) -> String {
     } else {
         s.into()
     }
+}
+
+/// Draws a table (header row and cells) in a horizontally scrolling striped grid.
+fn show_table(ui: &mut egui::Ui, id: &str, table: &export::Table) {
+    egui::ScrollArea::horizontal()
+        .id_salt(format!("{id}-scroll"))
+        .show(ui, |ui| {
+            egui::Grid::new(id)
+                .striped(true)
+                .num_columns(table.header.len())
+                .show(ui, |ui| {
+                    for h in &table.header {
+                        ui.strong(h);
+                    }
+                    ui.end_row();
+                    for r in &table.rows {
+                        for c in r {
+                            ui.label(c);
+                        }
+                        ui.end_row();
+                    }
+                });
+        });
 }
