@@ -837,3 +837,40 @@ fn depth_tables_use_the_parameters_of_their_constants_table() {
         );
     }
 }
+
+/// The sound depth table is built one row per `DepthJob::step` after the walk, and the stepped
+/// job gives the same report as `run` (the web page relies on both).
+#[test]
+fn depth_job_builds_the_sound_table_a_row_per_step() {
+    use subdepth_core::constants::MAX_K0;
+    use subdepth_core::convolution::JobStatus;
+    use subdepth_core::depth_request::DepthRequest;
+    let req: DepthRequest = serde_json::from_str(
+        r#"{"scheme": "weissman6", "k0": 8, "beta": "1/10", "eps": ["1e-3", "1e-9"]}"#,
+    )
+    .unwrap();
+    assert!(8 <= MAX_K0);
+    let whole = req.run().unwrap();
+    let mut job = req.start().unwrap();
+    let mut after_walk = 0;
+    let mut last = 0.0;
+    loop {
+        match job.step(1 << 20) {
+            JobStatus::Done => break,
+            JobStatus::Running { fraction } => {
+                assert!(fraction >= last, "progress never goes back");
+                last = fraction;
+                if fraction >= 0.9 {
+                    after_walk += 1;
+                }
+            }
+        }
+    }
+    // One call to start the table, then one per row.
+    assert_eq!(after_walk, 1 + 8);
+    let stepped = job.finish().unwrap();
+    assert_eq!(
+        serde_json::to_value(&stepped).unwrap(),
+        serde_json::to_value(&whole).unwrap()
+    );
+}
