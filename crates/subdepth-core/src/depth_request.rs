@@ -307,11 +307,14 @@ pub struct DepthJob {
     table: TableStage,
 }
 
+/// Sound depths, `[k0 − 1][ε]`.
+type DepthRows = Vec<Vec<Option<u64>>>;
+
 /// The sound depth table after the walk: built one row per [`DepthJob::step`].
 enum TableStage {
     NotStarted,
-    Rows(Box<(SoundTail, DepthTableRows, Vec<Vec<Option<u64>>>)>),
-    Done(Result<Vec<Vec<Option<u64>>>, String>),
+    Rows(Box<(SoundTail, DepthTableRows, DepthRows)>),
+    Done(Result<DepthRows, String>),
 }
 
 impl DepthJob {
@@ -439,7 +442,7 @@ fn build_report(
     betas: &Betas,
     rounding: Rounding,
     c: &Constants,
-    sound_table: Option<Vec<Vec<Option<u64>>>>,
+    sound_table: Option<DepthRows>,
 ) -> Result<DepthReport, RequestError> {
     let g = gamma(scheme);
     let (surface, beta, beta_list, prefactor, constants) = report_inputs(scheme, mode, betas, c);
