@@ -842,12 +842,14 @@ fn depth_tables_use_the_parameters_of_their_constants_table() {
 /// job gives the same report as `run` (the web page relies on both).
 #[test]
 fn depth_job_builds_the_sound_table_a_row_per_step() {
+    use subdepth_core::constants::MAX_K0;
     use subdepth_core::convolution::JobStatus;
     use subdepth_core::depth_request::DepthRequest;
     let req: DepthRequest = serde_json::from_str(
         r#"{"scheme": "weissman6", "k0": 8, "beta": "1/10", "eps": ["1e-3", "1e-9"]}"#,
     )
     .unwrap();
+    assert!(8 <= MAX_K0);
     let whole = req.run().unwrap();
     let mut job = req.start().unwrap();
     let mut after_walk = 0;
