@@ -307,14 +307,11 @@ pub struct DepthJob {
     table: TableStage,
 }
 
-/// Sound depths, `[k0 − 1][ε]`.
-type DepthRows = Vec<Vec<Option<u64>>>;
-
 /// The sound depth table after the walk: built one row per [`DepthJob::step`].
 enum TableStage {
     NotStarted,
-    Rows(Box<(SoundTail, DepthTableRows, DepthRows)>),
-    Done(Result<DepthRows, String>),
+    Rows(Box<(SoundTail, DepthTableRows, Vec<Vec<Option<u64>>>)>),
+    Done(Result<Vec<Vec<Option<u64>>>, String>),
 }
 
 impl DepthJob {
@@ -442,7 +439,7 @@ fn build_report(
     betas: &Betas,
     rounding: Rounding,
     c: &Constants,
-    sound_table: Option<DepthRows>,
+    sound_table: Option<Vec<Vec<Option<u64>>>>,
 ) -> Result<DepthReport, RequestError> {
     let g = gamma(scheme);
     let (surface, beta, beta_list, prefactor, constants) = report_inputs(scheme, mode, betas, c);
