@@ -350,138 +350,82 @@ impl SoundTail {
         prefactor: &BigRational,
         eps: &[BigRational],
     ) -> Result<Vec<Vec<Option<u64>>>, DepthError> {
-        let mut rows = DepthTableRows::new(k_max, prefactor, eps)?;
-        let mut out = Vec::with_capacity(k_max);
-        while let Some(row) = rows.next_row(self)? {
-            out.push(row);
-        }
-        Ok(out)
-    }
-}
-
-/// [`SoundTail::depth_table`] one row at a time, so that a caller with a frame budget (the web
-/// page) never spends more than one row's work per call. Row `k0` starts from what rows
-/// `1..k0−1` found, as in the module docs.
-///
-/// ```
-/// use subdepth_core::depth::{DepthTableRows, SoundTail};
-/// use num_rational::BigRational;
-/// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
-/// let t = SoundTail::new(vec![q(1, 2), q(1, 4)]);
-/// let mut rows = DepthTableRows::new(2, &q(1, 40), &[q(1, 1000)]).unwrap();
-/// let first = rows.next_row(&t).unwrap().unwrap();
-/// let second = rows.next_row(&t).unwrap().unwrap();
-/// assert!(rows.next_row(&t).unwrap().is_none());
-/// assert_eq!(vec![first, second], t.depth_table(2, &q(1, 40), &[q(1, 1000)]).unwrap());
-/// ```
-#[derive(Clone, Debug)]
-pub struct DepthTableRows {
-    k_max: usize,
-    prefactor: BigRational,
-    eps: Vec<BigRational>,
-    best: Vec<Option<u64>>,
-    next_k0: usize,
-}
-
-impl DepthTableRows {
-    /// Checks the inputs (ε > 0, prefactor ≥ 0) and prepares rows `1..=k_max`.
-    pub fn new(
-        k_max: usize,
-        prefactor: &BigRational,
-        eps: &[BigRational],
-    ) -> Result<Self, DepthError> {
         for e in eps {
             check_inputs(prefactor, e)?;
         }
-        Ok(DepthTableRows {
-            k_max,
-            prefactor: prefactor.clone(),
-            eps: eps.to_vec(),
-            best: vec![None; eps.len()],
-            next_k0: 1,
-        })
-    }
-
-    /// How many rows are done.
-    pub fn rows_done(&self) -> usize {
-        self.next_k0 - 1
-    }
-
-    /// The next row's depths (`None` once rows `1..=min(k_max, D's)` are done).
-    pub fn next_row(&mut self, tail: &SoundTail) -> Result<Option<Vec<Option<u64>>>, DepthError> {
-        let k0 = self.next_k0;
-        if k0 > self.k_max.min(tail.norms.len()) {
-            return Ok(None);
-        }
-        self.next_k0 += 1;
-        if self.prefactor.is_zero() {
-            return Ok(Some(vec![Some(0); self.eps.len()]));
-        }
-        let targets: Vec<BigRational> = self.eps.iter().map(|e| e / &self.prefactor).collect();
-        // Baseline of this row.
-        for (b, t) in self.best.iter_mut().zip(&targets) {
-            if let Some(n) = tail.baseline_depth(k0, t)? {
-                *b = Some(b.map_or(n, |m| m.min(n)));
+        let mut out: Vec<Vec<Option<u64>>> = Vec::with_capacity(k_max);
+        let mut best: Vec<Option<u64>> = vec![None; eps.len()];
+        for k0 in 1..=k_max.min(self.norms.len()) {
+            if prefactor.is_zero() {
+                out.push(vec![Some(0); eps.len()]);
+                continue;
             }
-        }
-        // Sharper bound of this row, scanned up to the best known depth.
-        let contractive: Vec<usize> = (1..=k0)
-            .filter(|&i| tail.d(i) < BigRational::one())
-            .collect();
-        if !contractive.is_empty() {
-            let limit = self
-                .best
-                .iter()
-                .map(|b| b.unwrap_or(MAX_STEPS + 1))
-                .max()
-                .unwrap_or(0);
-            let thresholds: Vec<Vec<(usize, BigRational)>> = targets
-                .iter()
-                .map(|t| {
-                    contractive
-                        .iter()
-                        .map(|&k| (k, t * (BigRational::one() - tail.d(k))))
-                        .collect()
-                })
+            let targets: Vec<BigRational> = eps.iter().map(|e| e / prefactor).collect();
+            // Baseline of this row.
+            for (b, t) in best.iter_mut().zip(&targets) {
+                if let Some(n) = self.baseline_depth(k0, t)? {
+                    *b = Some(b.map_or(n, |m| m.min(n)));
+                }
+            }
+            // Sharper bound of this row, scanned up to the best known depth.
+            let contractive: Vec<usize> = (1..=k0)
+                .filter(|&i| self.d(i) < BigRational::one())
                 .collect();
-            let mut seq = SharpSeq::new(tail, k0);
-            let mut n = 0u64;
-            while n < limit && n <= MAX_STEPS {
-                let mut open = false;
-                for (e, b) in self.best.iter_mut().enumerate() {
-                    if b.is_some_and(|m| m <= n) {
-                        continue;
-                    }
-                    open = true;
-                    let mut acc = BigRational::zero();
-                    let mut kk = 0usize;
-                    let mut hit = false;
-                    for (k, th) in &thresholds[e] {
-                        while kk < *k {
-                            acc += seq.get(n as usize + kk);
-                            kk += 1;
+            if !contractive.is_empty() {
+                let limit = best
+                    .iter()
+                    .map(|b| b.unwrap_or(MAX_STEPS + 1))
+                    .max()
+                    .unwrap_or(0);
+                let thresholds: Vec<Vec<(usize, BigRational)>> = targets
+                    .iter()
+                    .map(|t| {
+                        contractive
+                            .iter()
+                            .map(|&k| (k, t * (BigRational::one() - self.d(k))))
+                            .collect()
+                    })
+                    .collect();
+                let mut seq = SharpSeq::new(self, k0);
+                let mut n = 0u64;
+                while n < limit && n <= MAX_STEPS {
+                    let mut open = false;
+                    for (e, b) in best.iter_mut().enumerate() {
+                        if b.is_some_and(|m| m <= n) {
+                            continue;
                         }
-                        if acc <= *th {
-                            hit = true;
-                            break;
+                        open = true;
+                        let mut acc = BigRational::zero();
+                        let mut kk = 0usize;
+                        let mut hit = false;
+                        for (k, th) in &thresholds[e] {
+                            while kk < *k {
+                                acc += seq.get(n as usize + kk);
+                                kk += 1;
+                            }
+                            if acc <= *th {
+                                hit = true;
+                                break;
+                            }
+                        }
+                        if hit {
+                            *b = Some(n);
                         }
                     }
-                    if hit {
-                        *b = Some(n);
+                    if !open {
+                        break;
+                    }
+                    n += 1;
+                }
+                for (b, e) in best.iter().zip(eps) {
+                    if b.is_none() {
+                        return Err(DepthError::TooDeep(crate::expr::format_exact(e)));
                     }
                 }
-                if !open {
-                    break;
-                }
-                n += 1;
             }
-            for (b, e) in self.best.iter().zip(&self.eps) {
-                if b.is_none() {
-                    return Err(DepthError::TooDeep(crate::expr::format_exact(e)));
-                }
-            }
+            out.push(best.clone());
         }
-        Ok(Some(self.best.clone()))
+        Ok(out)
     }
 }
 

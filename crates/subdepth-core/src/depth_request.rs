@@ -42,7 +42,7 @@ use num_traits::{One, Signed};
 use crate::bounds::{SurfaceCoefficients, gamma, sound_surface_factor};
 use crate::constants::{Constants, ConstantsJob, Mode, Which};
 use crate::convolution::JobStatus;
-use crate::depth::{DepthTableRows, Rounding, SoundTail, paper_depth};
+use crate::depth::{Rounding, SoundTail, paper_depth};
 use crate::exact::Exact;
 use crate::polygon::{
     Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
@@ -282,7 +282,6 @@ impl DepthRequest {
             eps,
             betas,
             rounding: self.rounding.unwrap_or_default(),
-            table: TableStage::NotStarted,
         })
     }
 
@@ -304,64 +303,12 @@ pub struct DepthJob {
     eps: Vec<(String, BigRational)>,
     betas: Betas,
     rounding: Rounding,
-    table: TableStage,
-}
-
-/// The sound depth table after the walk: built one row per [`DepthJob::step`].
-enum TableStage {
-    NotStarted,
-    Rows(Box<(SoundTail, DepthTableRows, Vec<Vec<Option<u64>>>)>),
-    Done(Result<Vec<Vec<Option<u64>>>, String>),
 }
 
 impl DepthJob {
-    /// Advances by at most `budget` class nodes of the constants walk; once the walk is done,
-    /// each call builds one row of the sound depth table (exact rationals), so no call does
-    /// more than one row's work.
+    /// Advances the constants walk by at most `budget` class nodes.
     pub fn step(&mut self, budget: u64) -> JobStatus {
-        if let JobStatus::Running { fraction } = self.job.step(budget) {
-            return JobStatus::Running {
-                fraction: 0.9 * fraction,
-            };
-        }
-        if self.mode == Mode::Paper {
-            return JobStatus::Done;
-        }
-        match &mut self.table {
-            TableStage::Done(_) => JobStatus::Done,
-            TableStage::NotStarted => {
-                let c = self.job.result().expect("walk finished");
-                let (_, _, _, prefactor, constants) =
-                    report_inputs(&self.scheme, self.mode, &self.betas, &c);
-                let values: Vec<BigRational> = self.eps.iter().map(|e| e.1.clone()).collect();
-                self.table = match DepthTableRows::new(constants.len(), &prefactor, &values) {
-                    Ok(rows) => {
-                        TableStage::Rows(Box::new((SoundTail::new(constants), rows, Vec::new())))
-                    }
-                    Err(e) => TableStage::Done(Err(e.to_string())),
-                };
-                JobStatus::Running { fraction: 0.9 }
-            }
-            TableStage::Rows(state) => {
-                let (tail, rows, out) = &mut **state;
-                match rows.next_row(tail) {
-                    Ok(Some(row)) => {
-                        out.push(row);
-                        JobStatus::Running {
-                            fraction: 0.9 + 0.1 * out.len() as f64 / self.k0.max(1) as f64,
-                        }
-                    }
-                    Ok(None) => {
-                        self.table = TableStage::Done(Ok(std::mem::take(out)));
-                        JobStatus::Done
-                    }
-                    Err(e) => {
-                        self.table = TableStage::Done(Err(e.to_string()));
-                        JobStatus::Done
-                    }
-                }
-            }
-        }
+        self.job.step(budget)
     }
 
     /// The report, once [`step`](Self::step) reported [`JobStatus::Done`].
@@ -370,11 +317,6 @@ impl DepthJob {
             .job
             .result()
             .ok_or_else(|| RequestError::Invalid("the constants walk has not finished".into()))?;
-        let sound_table = match self.table {
-            TableStage::Done(Ok(t)) => Some(t),
-            TableStage::Done(Err(e)) => return Err(RequestError::Invalid(e)),
-            _ => None,
-        };
         build_report(
             &self.scheme,
             self.info,
@@ -384,28 +326,29 @@ impl DepthJob {
             &self.betas,
             self.rounding,
             &c,
-            sound_table,
         )
     }
 }
 
-/// What the report needs besides the depths: surface?, β, β1..β3, prefactor, constants.
-type ReportInputs = (
-    bool,
-    BigRational,
-    Option<Vec<Exact>>,
-    BigRational,
-    Vec<BigRational>,
-);
-
-fn report_inputs(
+#[allow(clippy::too_many_arguments)]
+fn build_report(
     scheme: &crate::scheme::Scheme,
+    info: SchemeInfo,
     mode: Mode,
+    k0: usize,
+    eps: &[(String, BigRational)],
     betas: &Betas,
+    rounding: Rounding,
     c: &Constants,
-) -> ReportInputs {
+) -> Result<DepthReport, RequestError> {
     let g = gamma(scheme);
-    match betas {
+    let (surface, beta, beta_list, prefactor, constants): (
+        bool,
+        BigRational,
+        Option<Vec<Exact>>,
+        BigRational,
+        Vec<BigRational>,
+    ) = match betas {
         Betas::Curve(b) => (
             false,
             b.clone(),
@@ -426,23 +369,7 @@ fn report_inputs(
                 c.surface.iter().map(|x| x.fg.0.clone()).collect(),
             )
         }
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn build_report(
-    scheme: &crate::scheme::Scheme,
-    info: SchemeInfo,
-    mode: Mode,
-    k0: usize,
-    eps: &[(String, BigRational)],
-    betas: &Betas,
-    rounding: Rounding,
-    c: &Constants,
-    sound_table: Option<Vec<Vec<Option<u64>>>>,
-) -> Result<DepthReport, RequestError> {
-    let g = gamma(scheme);
-    let (surface, beta, beta_list, prefactor, constants) = report_inputs(scheme, mode, betas, c);
+    };
     let values: Vec<BigRational> = eps.iter().map(|e| e.1.clone()).collect();
     let err = |e: crate::depth::DepthError| RequestError::Invalid(e.to_string());
     let one = BigRational::one();
@@ -472,12 +399,10 @@ fn build_report(
             })
             .collect::<Result<_, RequestError>>()?,
         Mode::Sound => {
-            let table = match sound_table {
-                Some(t) => t,
-                None => SoundTail::new(constants.clone())
-                    .depth_table(constants.len(), &prefactor, &values)
-                    .map_err(err)?,
-            };
+            let tail = SoundTail::new(constants.clone());
+            let table = tail
+                .depth_table(constants.len(), &prefactor, &values)
+                .map_err(err)?;
             table
                 .iter()
                 .enumerate()
