@@ -410,7 +410,7 @@ fn error_model(masks: &[Vec<BigRational>], k_max: usize) -> ErrorModel {
 
 enum Stage {
     Int(Walk<i128>, Vec<ExactBest<i128>>),
-    Float(Walk<f64>, Vec<Vec<Candidates>>),
+    Float(Walk<f64>, Vec<Vec<Candidates>>, Box<ErrorModel>),
     Big(Walk<BigInt>, Vec<ExactBest<BigInt>>, Vec<LevelNorms>),
     Finished,
 }
@@ -484,7 +484,11 @@ impl NormsJob {
                 .map(|m| m.iter().map(crate::exact::to_f64).collect())
                 .collect();
             let cands = vec![vec![Candidates::default(); masks.len() + usize::from(paired)]; k_max];
-            Stage::Float(Walk::new(m, k_max), cands)
+            Stage::Float(
+                Walk::new(m, k_max),
+                cands,
+                Box::new(error_model(masks, k_max)),
+            )
         };
         let total = if k_max == 0 {
             0
@@ -517,8 +521,7 @@ impl NormsJob {
                 let mut v = exact_visitor(best, paired);
                 walk.run(budget, &mut v)
             }
-            Stage::Float(walk, cands) => {
-                let model = error_model(&self.masks, self.k_max);
+            Stage::Float(walk, cands, model) => {
                 let mut visit = |level: usize, path: u64, vecs: &[Vec<f64>]| {
                     let c = &mut cands[level - 1];
                     let mut norms = [0.0f64; 2];
@@ -567,7 +570,7 @@ impl NormsJob {
     fn fraction(&self) -> f64 {
         let (visited, total) = match &self.stage {
             Stage::Int(w, _) => (w.visited, w.total()),
-            Stage::Float(w, _) => (w.visited, w.total()),
+            Stage::Float(w, _, _) => (w.visited, w.total()),
             // The exact fallback walk repeats the work: show it as the second half.
             Stage::Big(w, _, _) => (w.visited + self.total, 2 * self.total),
             Stage::Finished => return 1.0,
@@ -642,7 +645,8 @@ impl NormsJob {
     /// After the `f64` pass: exact norms of the candidate classes; levels with too many
     /// candidates go to an exact big-integer walk.
     fn verify_candidates(&mut self) {
-        let Stage::Float(_, mut cands) = std::mem::replace(&mut self.stage, Stage::Finished) else {
+        let Stage::Float(_, mut cands, _) = std::mem::replace(&mut self.stage, Stage::Finished)
+        else {
             unreachable!()
         };
         let paired = self.masks.len() >= 2;
@@ -779,7 +783,11 @@ mod tests {
         let mut job = NormsJob::new(std::slice::from_ref(&mask), 8);
         // Force the float stage.
         let fm: Vec<Vec<f64>> = vec![mask.iter().map(crate::exact::to_f64).collect()];
-        job.stage = Stage::Float(Walk::new(fm, 8), vec![vec![Candidates::default(); 1]; 8]);
+        job.stage = Stage::Float(
+            Walk::new(fm, 8),
+            vec![vec![Candidates::default(); 1]; 8],
+            Box::new(error_model(std::slice::from_ref(&mask), 8)),
+        );
         while job.step(777) != JobStatus::Done {}
         let res = job.result().unwrap();
         for (k, b) in best.iter().enumerate() {
