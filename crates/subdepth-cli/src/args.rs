@@ -29,6 +29,8 @@ pub(crate) enum Command {
     Verify(crate::verify_cmd::VerifyArgs),
     /// Refine a polygon from a file with rule (1); points per level as csv, json or svg.
     Refine(crate::refine_cmd::RefineArgs),
+    /// The derivation of `D_k0`, γ and the depth step by step (eqs. 3-15, Theorems 1-3): text, LaTeX or JSON.
+    Explain(crate::explain_cmd::ExplainArgs),
 }
 
 /// Arguments of `schemes`.

@@ -3,6 +3,7 @@
 mod args;
 mod constants_cmd;
 mod depth_cmd;
+mod explain_cmd;
 mod output;
 mod plot_cmd;
 mod progress;
@@ -49,5 +50,6 @@ fn run(cli: args::Cli) -> Result<(), String> {
         args::Command::Plot(a) => plot_cmd::run(&a),
         args::Command::Verify(a) => verify_cmd::run(&a),
         args::Command::Refine(a) => refine_cmd::run(&a),
+        args::Command::Explain(a) => explain_cmd::run(&a),
     }
 }

@@ -41,6 +41,7 @@
 //! - [`depth`]: Theorems 2/3 and 5/6 as printed (paper mode, k in blocks of k0 steps) and the
 //!   sound bound and depth (refinement steps), with proofs in the module docs.
 //! - [`depth_request`]: `DepthRequest` → `DepthReport`, the JSON of `subdepth depth --json`.
+//! - [`explain`]: the derivation of one `D_{k0}`, γ and depth, step by step (teaching).
 //! - [`reproduce`]: the paper's Tables 1-12 recomputed, β fitted per rounding rule.
 //!
 //! ```
@@ -66,6 +67,7 @@ pub mod depth;
 pub mod depth_request;
 pub mod difference;
 pub mod exact;
+pub mod explain;
 pub mod expr;
 pub mod measure;
 pub mod polygon;
