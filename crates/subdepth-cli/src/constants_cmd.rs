@@ -14,7 +14,7 @@ pub(crate) fn run(a: &ConstantsArgs) -> Result<(), String> {
     };
     let (mut job, info, _, k0) = req.start().map_err(|e| e.to_string())?;
     drive("walking residue classes", |b| job.step(b));
-    let report = ConstantsReport::new(info, k0, job.result().expect("finished"));
+    let report = ConstantsReport::new(info, k0, job.result().expect("finished")).with_rate();
     if a.json {
         print_json(&report)?;
     } else {
@@ -46,6 +46,9 @@ fn print_human(r: &ConstantsReport) {
             "no D_k0 < 1 for k0 ≤ {}: no bound from these constants.",
             r.k0
         ),
+    }
+    if let Some(b) = &r.rate {
+        crate::output::print_rate(b, r.mode);
     }
     println!();
     println!("Surfaces (Lemma 2, eqs. 21-22) [{} mode]", r.mode);

@@ -20,3 +20,27 @@ pub(crate) fn print_scheme(info: &SchemeInfo) {
     println!("  a0 = ({})", info.a0.join(", "));
     println!("  a1 = ({})", info.a1.join(", "));
 }
+
+/// The rate bracket of `constants` and `sweep` (core `rate`): `lower ≤ ρ ≤ upper`, rounded outward.
+pub(crate) fn print_rate(b: &subdepth_core::rate::RateBracket, mode: subdepth_core::Mode) {
+    println!();
+    println!(
+        "Rate (curves) [{mode} mode]: {:.6} ≤ ρ ≤ {:.6}   (ρ = lim D_k^(1/k): the contraction per step no k0 can beat)",
+        b.lower.value(),
+        b.upper.value()
+    );
+    println!(
+        "  above: min_k D_k^(1/k) at k = {} (D_{} = {}), rounded up to {}",
+        b.upper_k, b.upper_k, b.upper_d, b.upper
+    );
+    match &b.lower_word {
+        Some(w) => println!(
+            "  below: ρ(T_w)^(1/|w|) for the class-map product w = {w}, from the exact trace of T_w^{} (words up to length {}), rounded down",
+            b.power, b.max_len
+        ),
+        None => println!(
+            "  below: 0 (every trace of the products up to length {} vanished)",
+            b.max_len
+        ),
+    }
+}

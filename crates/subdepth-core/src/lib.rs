@@ -42,6 +42,7 @@
 //!   sound bound and depth (refinement steps), with proofs in the module docs.
 //! - [`depth_request`]: `DepthRequest` → `DepthReport`, the JSON of `subdepth depth --json`.
 //! - [`explain`]: the derivation of one `D_{k0}`, γ and depth, step by step (teaching).
+//! - [`rate`]: the contraction rate ρ bracketed, `max ρ(T_w)^{1/|w|} ≤ ρ ≤ min_k D_k^{1/k}`.
 //! - [`reproduce`]: the paper's Tables 1-12 recomputed, β fitted per rounding rule.
 //!
 //! ```
@@ -74,6 +75,7 @@ pub mod polygon;
 pub mod presets;
 #[cfg(feature = "published")]
 pub mod published;
+pub mod rate;
 pub mod refine;
 #[cfg(feature = "published")]
 pub mod reproduce;

@@ -7,11 +7,13 @@
 
 use std::collections::BTreeMap;
 
+use crate::constants::curve_mask;
 use crate::constants::{
     Constants, ConstantsError, ConstantsJob, CurveConstant, Mode, SurfaceConstant, Which,
 };
 use crate::expr::format_exact;
 use crate::presets::{PresetError, preset};
+use crate::rate::{RateBracket, RateOptions, rate_bracket};
 use crate::scheme::{Scheme, SchemeError};
 
 /// The default number of convolutions, as in the paper's tables.
@@ -207,6 +209,10 @@ pub struct ConstantsReport {
     pub surface: Vec<SurfaceConstant>,
     /// Where the constants first drop below 1.
     pub first_contractive: FirstContractive,
+    /// The bracket of the curve rate `ρ = lim D_k^{1/k}` of the mode's difference operator
+    /// ([`crate::rate`]): `null` until [`ConstantsReport::with_rate`] computed it.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub rate: Option<RateBracket>,
 }
 
 impl ConstantsRequest {
@@ -233,7 +239,7 @@ impl ConstantsRequest {
     /// ```
     pub fn run(&self) -> Result<ConstantsReport, RequestError> {
         let (job, info, _, k0) = self.start()?;
-        Ok(ConstantsReport::new(info, k0, job.run()))
+        Ok(ConstantsReport::new(info, k0, job.run()).with_rate())
     }
 }
 
@@ -251,6 +257,42 @@ impl ConstantsReport {
             curve: c.curve,
             surface: c.surface,
             first_contractive,
+            rate: None,
         }
+    }
+
+    /// Adds the rate bracket of the curve constants ([`crate::rate::rate_bracket`] with
+    /// [`RateOptions::default`]): `ρ` of the mode's difference mask (eq. 4 in paper mode, eq. 7 in
+    /// sound mode), below by periodic products of its class maps, above by
+    /// `min_{k ≤ K} D_k^{1/k}`. Leaves it `null` without curve constants.
+    ///
+    /// ```
+    /// use subdepth_core::request::{ConstantsRequest, SchemeSpec};
+    /// let req = ConstantsRequest {
+    ///     scheme: SchemeSpec { scheme: Some("chaikin".into()), ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// let rate = req.run().unwrap().rate.unwrap(); // run() adds it
+    /// assert!(rate.lower.value() > 0.499 && rate.upper.to_string() == "1/2");
+    /// ```
+    pub fn with_rate(mut self) -> Self {
+        if self.curve.is_empty() {
+            return self;
+        }
+        let Ok(s) = Scheme::parse(
+            &self.scheme.a0,
+            &self.scheme.a1,
+            &crate::expr::Bindings::new(),
+            false,
+        ) else {
+            return self;
+        };
+        let norms: Vec<_> = self.curve.iter().map(|c| c.d.0.clone()).collect();
+        self.rate = Some(rate_bracket(
+            &curve_mask(&s, self.mode),
+            &norms,
+            &RateOptions::default(),
+        ));
+        self
     }
 }
