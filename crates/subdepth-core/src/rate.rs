@@ -166,12 +166,12 @@ fn mat_mul(a: &Mat, b: &Mat) -> Mat {
 
 /// `tr(A²)` without forming `A²`.
 fn trace_of_square(a: &Mat) -> BigInt {
-    let n = a.len();
     let mut t = BigInt::zero();
-    for i in 0..n {
-        for k in 0..n {
-            if !a[i][k].is_zero() && !a[k][i].is_zero() {
-                t += &a[i][k] * &a[k][i];
+    for (i, row) in a.iter().enumerate() {
+        for (k, aik) in row.iter().enumerate() {
+            let aki = &a[k][i];
+            if !aik.is_zero() && !aki.is_zero() {
+                t += aik * aki;
             }
         }
     }
