@@ -31,6 +31,8 @@ pub(crate) enum Command {
     Refine(crate::refine_cmd::RefineArgs),
     /// The derivation of `D_k0`, γ and the depth step by step (eqs. 3-15, Theorems 1-3): text, LaTeX or JSON.
     Explain(crate::explain_cmd::ExplainArgs),
+    /// `D_k0`, its rate and the depth against one or two parameters, exact at each sample (sharded, plotted).
+    Sweep(crate::sweep_cmd::SweepArgs),
 }
 
 /// Arguments of `schemes`.

@@ -10,6 +10,7 @@ mod progress;
 mod refine_cmd;
 mod reproduce_cmd;
 mod schemes_cmd;
+mod sweep_cmd;
 mod verify_cmd;
 
 use std::process::ExitCode;
@@ -51,5 +52,6 @@ fn run(cli: args::Cli) -> Result<(), String> {
         args::Command::Verify(a) => verify_cmd::run(&a),
         args::Command::Refine(a) => refine_cmd::run(&a),
         args::Command::Explain(a) => explain_cmd::run(&a),
+        args::Command::Sweep(a) => sweep_cmd::run(&a),
     }
 }

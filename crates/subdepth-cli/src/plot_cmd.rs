@@ -114,7 +114,7 @@ fn find_font() -> Option<PathBuf> {
 }
 
 /// Registers a font as "sans-serif"; false if none could be loaded.
-fn register_font() -> bool {
+pub(crate) fn register_font() -> bool {
     let Some(path) = find_font() else {
         return false;
     };

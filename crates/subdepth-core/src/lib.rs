@@ -43,6 +43,7 @@
 //! - [`depth_request`]: `DepthRequest` → `DepthReport`, the JSON of `subdepth depth --json`.
 //! - [`explain`]: the derivation of one `D_{k0}`, γ and depth, step by step (teaching).
 //! - [`rate`]: the contraction rate ρ bracketed, `max ρ(T_w)^{1/|w|} ≤ ρ ≤ min_k D_k^{1/k}`.
+//! - [`sweep`]: `D_{k0}`, its rate and the depth as functions of one or two parameters, sharded.
 //! - [`reproduce`]: the paper's Tables 1-12 recomputed, β fitted per rounding rule.
 //!
 //! ```
@@ -81,6 +82,7 @@ pub mod refine;
 pub mod reproduce;
 pub mod request;
 pub mod scheme;
+pub mod sweep;
 pub mod verify;
 pub mod worst_case;
 
