@@ -83,3 +83,51 @@ proptest! {
         prop_assert!(pow(b.upper.0.clone(), b.upper_k) >= norms[b.upper_k - 1]);
     }
 }
+
+/// In both modes the class maps are those of the mode's mask: over all words of length k, the
+/// largest column sum of `T_{e_k} ⋯ T_{e_1}` is the mode's `D_k` (dlm3, where the modes differ).
+#[test]
+fn class_maps_give_the_modes_constants() {
+    use num_traits::{Signed, Zero};
+    use subdepth_core::rate::class_maps;
+    let s = preset("dlm3").unwrap().scheme::<&str>(&[]).unwrap();
+    for mode in [Mode::Paper, Mode::Sound] {
+        let d = curve_mask(&s, mode);
+        let maps = class_maps(&d);
+        let l = d.len();
+        let dk: Vec<BigRational> = curve_constants(&s, mode, 4)
+            .unwrap()
+            .into_iter()
+            .map(|c| c.d.0)
+            .collect();
+        let mul = |a: &Vec<Vec<BigRational>>, b: &Vec<Vec<BigRational>>| -> Vec<Vec<BigRational>> {
+            (0..l)
+                .map(|i| {
+                    (0..l)
+                        .map(|j| (0..l).map(|k| &a[i][k] * &b[k][j]).sum())
+                        .collect()
+                })
+                .collect()
+        };
+        for k in 1..=4usize {
+            let mut best = BigRational::zero();
+            for r in 0..(1u32 << k) {
+                let mut p = maps[(r & 1) as usize].clone();
+                for level in 1..k {
+                    p = mul(&maps[((r >> level) & 1) as usize], &p);
+                }
+                for j in 0..l {
+                    let col: BigRational = (0..l).map(|i| p[i][j].abs()).sum();
+                    if col > best {
+                        best = col;
+                    }
+                }
+            }
+            assert_eq!(best, dk[k - 1], "{mode} k={k}");
+        }
+    }
+    assert_eq!(
+        curve_constants(&s, Mode::Paper, 4).unwrap()[3].d.0,
+        q(1079, 2048)
+    );
+}

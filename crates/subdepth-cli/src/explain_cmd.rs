@@ -87,7 +87,7 @@ fn num(x: &Exact) -> String {
         s
     } else if s.len() > LONG {
         format!(
-            "≈ {} (exact: a fraction of {} / {} digits, in --format json)",
+            "{} (rounded; the exact fraction of {} / {} digits is in --format json)",
             approx(x.value()),
             x.0.numer().to_string().trim_start_matches('-').len(),
             x.0.denom().to_string().len()
@@ -320,6 +320,12 @@ pub(crate) fn text(e: &Explanation) -> String {
             let _ = writeln!(
                 o,
                 "   So the paper's D_{k0} = {} is exceeded by a real polygon: it is not an upper bound.",
+                x.paper
+            );
+        } else {
+            let _ = writeln!(
+                o,
+                "   The paper's D_{k0} = {} is above this attained norm: an upper bound here, but not the norm of the true operator.",
                 x.paper
             );
         }
@@ -596,7 +602,10 @@ pub(crate) fn latex(e: &Explanation) -> String {
                     tex(&x.paper)
                 )
             } else {
-                String::new()
+                format!(
+                    " The paper's $D_{{{k0}}} = {}$ is above this attained norm: an upper bound here, but not the norm of the true operator.",
+                    tex(&x.paper)
+                )
             }
         );
     }
