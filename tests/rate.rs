@@ -117,7 +117,7 @@ fn class_maps_give_the_modes_constants() {
                     p = mul(&maps[((r >> level) & 1) as usize], &p);
                 }
                 for j in 0..l {
-                    let col: BigRational = (0..l).map(|i| p[i][j].abs()).sum();
+                    let col: BigRational = p.iter().map(|row| row[j].abs()).sum();
                     if col > best {
                         best = col;
                     }
