@@ -210,7 +210,8 @@ pub struct ConstantsReport {
     /// Where the constants first drop below 1.
     pub first_contractive: FirstContractive,
     /// The bracket of the curve rate `ρ = lim D_k^{1/k}` of the mode's difference operator
-    /// ([`crate::rate`]): `null` until [`ConstantsReport::with_rate`] computed it.
+    /// ([`crate::rate`]): `null` until [`ConstantsReport::with_rate`] computed it (the CLI's
+    /// `constants` always does).
     #[cfg_attr(feature = "serde", serde(default))]
     pub rate: Option<RateBracket>,
 }
@@ -239,7 +240,7 @@ impl ConstantsRequest {
     /// ```
     pub fn run(&self) -> Result<ConstantsReport, RequestError> {
         let (job, info, _, k0) = self.start()?;
-        Ok(ConstantsReport::new(info, k0, job.run()).with_rate())
+        Ok(ConstantsReport::new(info, k0, job.run()))
     }
 }
 
@@ -272,7 +273,9 @@ impl ConstantsReport {
     ///     scheme: SchemeSpec { scheme: Some("chaikin".into()), ..Default::default() },
     ///     ..Default::default()
     /// };
-    /// let rate = req.run().unwrap().rate.unwrap(); // run() adds it
+    /// let report = req.run().unwrap();
+    /// assert!(report.rate.is_none()); // the walk alone; the bracket is extra work
+    /// let rate = report.with_rate().rate.unwrap();
     /// assert!(rate.lower.value() > 0.499 && rate.upper.to_string() == "1/2");
     /// ```
     pub fn with_rate(mut self) -> Self {
