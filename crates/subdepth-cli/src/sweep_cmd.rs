@@ -48,25 +48,35 @@ pub(crate) struct SweepArgs {
     )]
     pub(crate) params: Vec<String>,
     /// The even rule a0 as comma-separated exact expressions in the parameters.
-    #[arg(long, requires = "a1", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        requires = "a1",
+        allow_hyphen_values = true,
+        conflicts_with = "merge"
+    )]
     pub(crate) a0: Option<String>,
     /// The odd rule a1 as comma-separated exact expressions in the parameters.
     #[arg(long, requires = "a0", allow_hyphen_values = true)]
     pub(crate) a1: Option<String>,
     /// Pad the shorter hand-typed rule with zeros.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "merge")]
     pub(crate) pad: bool,
     /// The number of convolutions k0.
-    #[arg(long = "k0", value_name = "K", default_value_t = 5)]
+    #[arg(
+        long = "k0",
+        value_name = "K",
+        default_value_t = 5,
+        conflicts_with = "merge"
+    )]
     pub(crate) k0: usize,
     /// sound (default) or paper.
-    #[arg(long, value_enum, default_value_t = ModeArg::Sound)]
+    #[arg(long, value_enum, default_value_t = ModeArg::Sound, conflicts_with = "merge")]
     pub(crate) mode: ModeArg,
     /// β, the largest difference of consecutive control points (exact expression).
-    #[arg(long, default_value = DEFAULT_BETA, allow_hyphen_values = true)]
+    #[arg(long, default_value = DEFAULT_BETA, allow_hyphen_values = true, conflicts_with = "merge")]
     pub(crate) beta: String,
     /// The tolerance ε of the depth (exact expression, > 0).
-    #[arg(long, default_value = DEFAULT_EPS, allow_hyphen_values = true)]
+    #[arg(long, default_value = DEFAULT_EPS, allow_hyphen_values = true, conflicts_with = "merge")]
     pub(crate) eps: String,
     /// text (default), json, csv or jsonl.
     #[arg(long, value_enum)]
@@ -87,7 +97,7 @@ pub(crate) struct SweepArgs {
     #[arg(long, value_name = "FILE")]
     pub(crate) plot: Option<PathBuf>,
     /// Skip the rate bracket of each sample.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "merge")]
     pub(crate) no_bracket: bool,
     /// Worker threads (default: every core).
     #[arg(long)]

@@ -185,6 +185,17 @@ fn shards_concatenate() {
     let merged = json(&merge);
     let direct: Value = serde_json::from_str(&whole(&["--json"])).unwrap();
     assert_eq!(merged, direct);
+    // --merge draws what it merged; a flag that would change the samples is refused there.
+    let svg = tmp_path("merged.svg");
+    let mut plot = vec!["sweep", "--merge"];
+    plot.extend(files.iter().map(String::as_str));
+    plot.extend(["--plot", svg.to_str().unwrap()]);
+    let (code, _, err) = run(&plot);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    let (code, _, err) = run(&["sweep", "--merge", &files[0], "--k0", "7"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--k0"), "{err}");
     // A missing shard is reported, not hidden.
     let (code, _, err) = run(&["sweep", "--json", "--merge", &files[0], &files[2]]);
     assert_eq!(code, 0);
