@@ -26,6 +26,13 @@ failed=$(sed -n 's/^test result: [a-zA-Z]*\. \([0-9]*\) passed; \([0-9]*\) faile
 step "cargo doc (no warnings)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked --quiet
 
+step "cargo package: subdepth-core builds alone from its .crate (data, licenses, README inside)"
+cargo package -p subdepth-core --allow-dirty --locked --quiet
+listing=$(cargo package -p subdepth-core --allow-dirty --locked --list 2>/dev/null)
+for f in tables/table01.toml tables/table12.toml LICENSE-MIT LICENSE-APACHE README.md CHANGELOG.md; do
+  grep -qx "$f" <<<"$listing" || { echo "cargo package: $f is missing from the crate" >&2; exit 1; }
+done
+
 if [ -x scripts/test-browser.sh ]; then
   step "web: wasm build, clippy for wasm32, browser test"
   scripts/test-browser.sh 2>&1 | tee "$LOG"

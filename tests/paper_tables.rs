@@ -1,5 +1,5 @@
 //! Paper mode reproduces Table 1 and Table 7 cell by cell (within 1e-5 of the printed five
-//! decimals), with the parameters PAPER-FINDINGS.md found, and the exact values it lists.
+//! decimals), with the parameters docs/PAPER-FINDINGS.md found, and the exact values it lists.
 
 use num_rational::BigRational;
 use subdepth_core::constants::{curve_constants, surface_constants};
@@ -12,7 +12,7 @@ fn q(s: &str) -> BigRational {
     parse_value(s).unwrap()
 }
 
-/// The parameters PAPER-FINDINGS.md found for each table (not read from the presets, so that a
+/// The parameters docs/PAPER-FINDINGS.md found for each table (not read from the presets, so that a
 /// wrong preset default would fail here).
 fn scheme_for(table: u32, name: &str) -> Scheme {
     let w = match (table, name) {
@@ -107,7 +107,7 @@ fn exact_values_from_the_findings() {
 
 #[test]
 fn table_7_is_not_the_product_of_separate_sups() {
-    // PAPER-FINDINGS.md: scheme (30) at k0 = 2, product 0.41715, published 0.40902.
+    // docs/PAPER-FINDINGS.md: scheme (30) at k0 = 2, product 0.41715, published 0.40902.
     let s = surface_constants(&scheme_for(7, "dfh4"), Mode::Paper, 2).unwrap();
     assert!((s[1].f_times_g.value() - 0.41715).abs() < 1e-5);
     assert!((s[1].shared_j.value() - 0.40902).abs() < 1e-5);

@@ -22,7 +22,7 @@ fn dlm3_sound_json_gives_the_true_norms() {
     assert_eq!(code, 0);
     let v: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["mode"], "sound");
-    // PAPER-FINDINGS.md: D_1..D_6 of the true operator.
+    // docs/PAPER-FINDINGS.md: D_1..D_6 of the true operator.
     assert_eq!(
         exact_d(&v),
         ["3/2", "1", "13/16", "39/64", "121/256", "185/512"]
@@ -54,7 +54,7 @@ fn dlm3_paper_json_reproduces_table_1() {
     assert_eq!(code, 0);
     let v: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["mode"], "paper");
-    // PAPER-FINDINGS.md: D_1..D_5 = 3/2, 33/32, 213/256, 1079/2048, 2997/8192.
+    // docs/PAPER-FINDINGS.md: D_1..D_5 = 3/2, 33/32, 213/256, 1079/2048, 2997/8192.
     assert_eq!(
         exact_d(&v)[..5],
         ["3/2", "33/32", "213/256", "1079/2048", "2997/8192"]

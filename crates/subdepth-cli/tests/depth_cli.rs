@@ -243,7 +243,7 @@ fn reproduce_summary_agrees_with_the_core() {
             "missing summary line {line}"
         );
     }
-    // PAPER-FINDINGS.md's counts, read from the command's own summary.
+    // docs/PAPER-FINDINGS.md's counts, read from the command's own summary.
     for (n, want, cells) in [
         (1, 25, 25),
         (2, 29, 30),

@@ -36,6 +36,22 @@ impl From<BigRational> for Exact {
     }
 }
 
+impl std::str::FromStr for Exact {
+    type Err = crate::expr::ExprError;
+
+    /// Reads an exact expression (`"1/10"`, `"1e-3"`, `"0.154"`, `"2^-5"`) without parameters.
+    ///
+    /// ```
+    /// use subdepth_core::Exact;
+    /// let e: Exact = "1e-3".parse().unwrap();
+    /// assert_eq!(e.to_string(), "1/1000");
+    /// assert!("1/0".parse::<Exact>().is_err());
+    /// ```
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        crate::expr::parse_value(s).map(Exact)
+    }
+}
+
 impl fmt::Display for Exact {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.exact_string())

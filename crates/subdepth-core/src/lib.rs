@@ -14,21 +14,19 @@
 //! # Examples
 //!
 //! ```
-//! use subdepth_core::{presets::preset, Scheme, Mode, constants::curve_constants};
-//! use subdepth_core::expr::Bindings;
+//! use subdepth_core::{curve_constants, Mode, Pad, Scheme};
 //!
-//! // A preset, in both modes: the 3-point scheme (29) of the paper.
-//! let dlm3 = preset("dlm3").unwrap().scheme::<&str>(&[]).unwrap();
+//! // A preset, in both modes: the 3-point scheme (29) of the paper. The constants come as a
+//! // slice indexed from 0: entry `k0 - 1` holds D_{k0}.
+//! let dlm3 = Scheme::preset("dlm3").unwrap();
 //! let paper = curve_constants(&dlm3, Mode::Paper, 5).unwrap();
 //! let sound = curve_constants(&dlm3, Mode::Sound, 5).unwrap();
 //! assert_eq!(paper[3].d.to_string(), "1079/2048"); // Table 1's D_4 ≈ 0.52686 …
 //! assert_eq!(sound[3].d.to_string(), "39/64");     // … but the true ‖S^4‖∞ is 0.609375.
 //!
 //! // A hand-typed mask with a parameter.
-//! let mut w = Bindings::new();
-//! w.insert("w".into(), subdepth_core::expr::parse_value("1/16").unwrap());
-//! let s = Scheme::parse(&["0", "1", "0", "0"], &["-w", "1/2 + w", "1/2 + w", "-w"], &w, false)
-//!     .unwrap();
+//! let s = Scheme::from_rules_with("0, 1, 0, 0", "-w, 1/2 + w, 1/2 + w, -w", &[("w", "1/16")],
+//!                                 Pad::Refuse).unwrap();
 //! let d = curve_constants(&s, Mode::Sound, 2).unwrap();
 //! assert_eq!(d[0].d.to_string(), "5/8");
 //! ```
@@ -80,11 +78,22 @@ pub mod scheme;
 pub mod verify;
 pub mod worst_case;
 
-pub use constants::{Constants, Mode};
+// The working set, at the root (the modules stay public for the rest).
+pub use constants::{
+    Constants, ConstantsError, CurveConstant, Mode, SurfaceConstant, curve_constants,
+    surface_constants,
+};
+pub use exact::Exact;
+pub use expr::ExprError;
+/// The integers inside [`BigRational`] (re-exported with it).
+pub use num_bigint::BigInt;
+/// The exact rationals every result is made of (re-exported: no need to depend on
+/// num-rational yourself, or to match its version).
+pub use num_rational::BigRational;
+pub use presets::{Preset, PresetError};
+pub use scheme::{Pad, Rule, Scheme, SchemeError};
 
-/// The README's library example, compiled and run as a doctest.
-#[doc = include_str!("../../../README.md")]
+/// The crate README's example, compiled and run as a doctest.
+#[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
-pub use exact::Exact;
-pub use scheme::Scheme;

@@ -34,7 +34,7 @@ pub struct Preset {
     /// Free parameters with defaults.
     pub params: &'static [ParamSpec],
     /// Parameter values the paper's tables used where they differ from the default
-    /// (found by PAPER-FINDINGS.md): `(table, name, value)`.
+    /// (found by docs/PAPER-FINDINGS.md): `(table, name, value)`.
     pub paper_params: &'static [(u32, &'static str, &'static str)],
 }
 
@@ -248,7 +248,7 @@ impl Preset {
         Ok(Scheme::parse(self.a0, self.a1, &b, false)?)
     }
 
-    /// The parameter values the given table of the paper used (PAPER-FINDINGS.md), else defaults.
+    /// The parameter values the given table of the paper used (docs/PAPER-FINDINGS.md), else defaults.
     pub fn paper_scheme(&self, table: u32) -> Scheme {
         let overrides: Vec<(&str, &str)> = self
             .paper_params

@@ -1,4 +1,4 @@
-//! The paper's Tables 1-12 exactly as printed, read from the data files in `tests/tables/`
+//! The paper's Tables 1-12 exactly as printed, read from the data files in `tables/` of this crate
 //! (one source of truth for the tests and for `subdepth reproduce`).
 
 use serde::Deserialize;
@@ -87,18 +87,18 @@ impl PublishedTable {
 }
 
 const SOURCES: [&str; 12] = [
-    include_str!("../../../tests/tables/table01.toml"),
-    include_str!("../../../tests/tables/table02.toml"),
-    include_str!("../../../tests/tables/table03.toml"),
-    include_str!("../../../tests/tables/table04.toml"),
-    include_str!("../../../tests/tables/table05.toml"),
-    include_str!("../../../tests/tables/table06.toml"),
-    include_str!("../../../tests/tables/table07.toml"),
-    include_str!("../../../tests/tables/table08.toml"),
-    include_str!("../../../tests/tables/table09.toml"),
-    include_str!("../../../tests/tables/table10.toml"),
-    include_str!("../../../tests/tables/table11.toml"),
-    include_str!("../../../tests/tables/table12.toml"),
+    include_str!("../tables/table01.toml"),
+    include_str!("../tables/table02.toml"),
+    include_str!("../tables/table03.toml"),
+    include_str!("../tables/table04.toml"),
+    include_str!("../tables/table05.toml"),
+    include_str!("../tables/table06.toml"),
+    include_str!("../tables/table07.toml"),
+    include_str!("../tables/table08.toml"),
+    include_str!("../tables/table09.toml"),
+    include_str!("../tables/table10.toml"),
+    include_str!("../tables/table11.toml"),
+    include_str!("../tables/table12.toml"),
 ];
 
 /// Every published table, in order.

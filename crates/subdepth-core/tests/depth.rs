@@ -28,7 +28,7 @@ fn f(x: &BigRational) -> f64 {
 // Paper mode against the published tables
 // ---------------------------------------------------------------------------------------------
 
-/// PAPER-FINDINGS.md's cell counts for the depth tables (nearest rounding).
+/// docs/PAPER-FINDINGS.md's cell counts for the depth tables (nearest rounding).
 const EXPECTED: [(u32, usize); 10] = [
     (2, 29),
     (3, 18),
