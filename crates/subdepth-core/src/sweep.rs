@@ -580,3 +580,80 @@ pub fn merge(lines: Vec<SweepLine>) -> Result<Merged, SweepError> {
         missing,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid() -> SweepHeader {
+        let mut spec = SchemeSpec {
+            a0: Some(vec!["0".into(), "1".into(), "0".into(), "0".into()]),
+            a1: Some(vec![
+                "-w".into(),
+                "1/2 + w - v".into(),
+                "1/2 + w + v".into(),
+                "-w".into(),
+            ]),
+            ..Default::default()
+        };
+        spec.params
+            .insert("w".into(), ParamValue::Text("0:1/8:1/24".into()));
+        spec.params
+            .insert("v".into(), ParamValue::Text("-1/10:1/10:1/20".into()));
+        SweepHeader::new(&spec, 2, Mode::Sound, "1", "1/100", false).unwrap()
+    }
+
+    /// A grid's indices enumerate every pair of axis values exactly once, first axis slowest,
+    /// and the values are exact (`FROM + i·STEP`, never past `TO`).
+    #[test]
+    fn grid_indices_are_a_bijection() {
+        let h = grid();
+        assert_eq!(h.axes.iter().map(|a| a.count).collect::<Vec<_>>(), [5, 4]);
+        assert_eq!(h.total, 20);
+        let mut seen = std::collections::BTreeSet::new();
+        for i in 0..h.total {
+            let p = h.params(i);
+            assert_eq!(p[0].0, "v");
+            seen.insert((format_exact(&p[0].1), format_exact(&p[1].1)));
+        }
+        assert_eq!(seen.len(), 20);
+        assert_eq!(format_exact(&h.params(0)[0].1), "-1/10");
+        assert_eq!(format_exact(&h.params(19)[0].1), "1/10");
+        assert_eq!(format_exact(&h.params(19)[1].1), "1/8");
+        assert_eq!(format_exact(&h.params(1)[1].1), "1/24"); // second axis fastest
+    }
+
+    #[test]
+    fn axis_errors_name_the_parameter() {
+        let e = Axis::parse("w", "0:1:0").unwrap_err().to_string();
+        assert!(e.contains("--param w=0:1:0: STEP must be positive"), "{e}");
+        let e = Axis::parse("w", "0:1:x").unwrap_err().to_string();
+        assert!(e.contains("STEP 'x'"), "{e}");
+        assert_eq!(Axis::parse("w", "0:1/10:1/30").unwrap().count, 4);
+    }
+
+    /// Merging refuses lines of another sweep and reports what is missing.
+    #[test]
+    fn merge_checks_headers() {
+        let h = grid();
+        let line = |h: &SweepHeader, i| SweepLine {
+            kind: LINE_KIND.into(),
+            sweep: h.clone(),
+            sample: h.sample(i).unwrap(),
+        };
+        let m = merge(vec![line(&h, 3), line(&h, 0), line(&h, 3)]).unwrap();
+        assert_eq!(
+            m.samples.iter().map(|s| s.index).collect::<Vec<_>>(),
+            [0, 3]
+        );
+        assert_eq!(m.missing.len(), 18);
+        let mut other = h.clone();
+        other.eps = "1/1000".into();
+        let e = merge(vec![line(&h, 0), line(&other, 1)]).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 2 belongs to a different sweep"),
+            "{e}"
+        );
+    }
+}
