@@ -817,25 +817,14 @@ where
             .draw_series(std::iter::once(Cross::new((x, y), 7, RED.stroke_width(3))))
             .map_err(e)?;
     }
-    // The colour scale.
+    // The colour scale: a bar with its values written beside it (drawn as text, so the
+    // labels do not depend on the font's measured width).
     let mut b = ChartBuilder::on(&side);
     b.margin_top(60)
         .margin_bottom(55)
-        .margin_left(10)
-        .margin_right(10);
-    if text {
-        b.y_label_area_size(80);
-    }
-    let mut scale = b.build_cartesian_2d(0f64..1.0, r0..r1).map_err(e)?;
-    let mut mesh = scale.configure_mesh();
-    mesh.disable_mesh().x_labels(0);
-    if text {
-        mesh.y_label_style(("sans-serif", 13))
-            .y_desc(format!("D_{0}^(1/{0})", h.k0));
-    } else {
-        mesh.y_labels(0);
-    }
-    mesh.draw().map_err(e)?;
+        .margin_left(5)
+        .margin_right(5);
+    let mut scale = b.build_cartesian_2d(0f64..3.0, r0..r1).map_err(e)?;
     let n = 100;
     scale
         .draw_series((0..n).map(|i| {
@@ -844,5 +833,14 @@ where
             Rectangle::new([(0.0, a), (1.0, b)], colour(i as f64 / n as f64).filled())
         }))
         .map_err(e)?;
+    if text {
+        let ticks = 5;
+        scale
+            .draw_series((0..=ticks).map(|i| {
+                let v = r0 + (r1 - r0) * i as f64 / ticks as f64;
+                Text::new(format!("{v:.4}"), (1.15, v), ("sans-serif", 13).into_font())
+            }))
+            .map_err(e)?;
+    }
     Ok(())
 }
