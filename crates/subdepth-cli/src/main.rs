@@ -3,12 +3,14 @@
 mod args;
 mod constants_cmd;
 mod depth_cmd;
+mod explain_cmd;
 mod output;
 mod plot_cmd;
 mod progress;
 mod refine_cmd;
 mod reproduce_cmd;
 mod schemes_cmd;
+mod sweep_cmd;
 mod verify_cmd;
 
 use std::process::ExitCode;
@@ -49,5 +51,7 @@ fn run(cli: args::Cli) -> Result<(), String> {
         args::Command::Plot(a) => plot_cmd::run(&a),
         args::Command::Verify(a) => verify_cmd::run(&a),
         args::Command::Refine(a) => refine_cmd::run(&a),
+        args::Command::Explain(a) => explain_cmd::run(&a),
+        args::Command::Sweep(a) => sweep_cmd::run(&a),
     }
 }

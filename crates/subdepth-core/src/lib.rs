@@ -39,6 +39,9 @@
 //! - [`depth`]: Theorems 2/3 and 5/6 as printed (paper mode, k in blocks of k0 steps) and the
 //!   sound bound and depth (refinement steps), with proofs in the module docs.
 //! - [`depth_request`]: `DepthRequest` → `DepthReport`, the JSON of `subdepth depth --json`.
+//! - [`explain`]: the derivation of one `D_{k0}`, γ and depth, step by step (teaching).
+//! - [`rate`]: the contraction rate ρ bracketed, `max ρ(T_w)^{1/|w|} ≤ ρ ≤ min_k D_k^{1/k}`.
+//! - [`sweep`]: `D_{k0}`, its rate and the depth as functions of one or two parameters, sharded.
 //! - [`reproduce`]: the paper's Tables 1-12 recomputed, β fitted per rounding rule.
 //!
 //! ```
@@ -64,17 +67,20 @@ pub mod depth;
 pub mod depth_request;
 pub mod difference;
 pub mod exact;
+pub mod explain;
 pub mod expr;
 pub mod measure;
 pub mod polygon;
 pub mod presets;
 #[cfg(feature = "published")]
 pub mod published;
+pub mod rate;
 pub mod refine;
 #[cfg(feature = "published")]
 pub mod reproduce;
 pub mod request;
 pub mod scheme;
+pub mod sweep;
 pub mod verify;
 pub mod worst_case;
 
