@@ -9,11 +9,13 @@ pub mod adapter;
 pub mod api;
 pub mod app;
 pub mod compute;
+pub mod engine;
 pub mod export;
 pub mod model;
 pub mod plot;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+pub mod worker;
 
 /// The full URL for a fragment `#…`: the page's own address on the web, the fragment natively.
 pub fn platform_url(fragment: &str) -> String {
