@@ -46,6 +46,44 @@ use crate::worker::{Scheduler, Update, WireState};
 /// or without a worker); the rest of a 16 ms frame is for drawing.
 pub const FRAME_BUDGET: Duration = Duration::from_millis(6);
 
+/// What [`Engine::poll`] cost the calling thread (the page's main thread): with workers only
+/// reading their messages, without them also the computing slices. `window.subdepth.engineStats()`
+/// returns it as JSON.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct PollStats {
+    /// Calls of `poll` while a job was running.
+    pub polls: u64,
+    /// The longest call, in milliseconds.
+    pub max_ms: f64,
+    /// All calls together, in milliseconds.
+    pub total_ms: f64,
+}
+
+impl PollStats {
+    fn record(&mut self, took: Duration, busy: bool) {
+        let ms = took.as_secs_f64() * 1e3;
+        if busy || ms > 0.5 {
+            self.polls += 1;
+            self.max_ms = self.max_ms.max(ms);
+            self.total_ms += ms;
+        }
+    }
+}
+
+thread_local! {
+    static POLL_STATS: std::cell::RefCell<PollStats> = std::cell::RefCell::new(PollStats::default());
+}
+
+/// The [`PollStats`] of this thread's engines since the last [`reset_poll_stats`].
+pub fn poll_stats() -> PollStats {
+    POLL_STATS.with(|s| s.borrow().clone())
+}
+
+/// Starts the [`PollStats`] afresh.
+pub fn reset_poll_stats() {
+    POLL_STATS.with(|s| *s.borrow_mut() = PollStats::default());
+}
+
 /// Which job: the engine holds at most one of each, and a new request of a kind replaces it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -420,6 +458,13 @@ impl Engine {
     /// reads the workers' messages otherwise. Call it once per frame; returns true when the UI
     /// should repaint (something changed, or a job is still running).
     pub fn poll(&mut self) -> bool {
+        let t0 = Instant::now();
+        let changed = self.poll_inner();
+        POLL_STATS.with(|s| s.borrow_mut().record(t0.elapsed(), self.busy()));
+        changed || self.busy()
+    }
+
+    fn poll_inner(&mut self) -> bool {
         let mut changed = false;
         if self.local.busy() {
             for u in self.local.run(self.budget) {
@@ -430,7 +475,7 @@ impl Engine {
         {
             changed |= self.read_workers();
         }
-        changed || self.busy()
+        changed
     }
 
     /// Whether any job is running.

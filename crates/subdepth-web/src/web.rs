@@ -32,6 +32,17 @@ pub fn state() -> String {
     crate::api::state_json()
 }
 
+/// `window.subdepth.engineStats()`: what the engine's `poll` cost the main thread
+/// ([`crate::engine::PollStats`]) since the last call with `reset`.
+#[wasm_bindgen]
+pub fn engine_stats(reset: bool) -> String {
+    let s = serde_json::to_string(&crate::engine::poll_stats()).unwrap_or_default();
+    if reset {
+        crate::engine::reset_poll_stats();
+    }
+    s
+}
+
 /// How many frames the app has drawn (the page's `ready` waits for the first).
 #[wasm_bindgen]
 pub fn frames() -> u32 {
