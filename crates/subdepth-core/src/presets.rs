@@ -16,6 +16,9 @@ pub struct ParamSpec {
     pub default: &'static str,
     /// What it means.
     pub doc: &'static str,
+    /// A sensible interval `(low, high)` to explore, as exact expressions (the web page's slider
+    /// range): for `dlg4` the C¹ interval `0 < w < (√5−1)/8 ≈ 0.1545` of its `doc`.
+    pub range: (&'static str, &'static str),
 }
 
 /// A named scheme with its provenance.
@@ -80,11 +83,13 @@ const W_DLG: ParamSpec = ParamSpec {
     name: "w",
     default: "1/16",
     doc: "tension; 1/16 gives the classic 4-point scheme, 0 < w < (√5−1)/8 gives C¹ limits",
+    range: ("0", "0.1545"),
 };
 const W_WEISSMAN: ParamSpec = ParamSpec {
     name: "w",
     default: "3/256",
     doc: "tension; 3/256 gives the Deslauriers–Dubuc 6-point scheme",
+    range: ("0", "1/25"),
 };
 
 /// Every preset, in the order they are listed.
@@ -277,4 +282,33 @@ impl fmt::Display for Preset {
 /// The exact value of a parameter's default.
 pub fn default_value(p: &ParamSpec) -> BigRational {
     parse_value(p.default).expect("preset defaults parse")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every parameter's range parses, is a proper interval, and holds the default and every
+    /// value the paper's tables used (so the page's slider reaches them).
+    #[test]
+    fn ranges_hold_the_default_and_the_papers_values() {
+        for p in PRESETS {
+            for q in p.params {
+                let lo = parse_value(q.range.0).expect("range low parses");
+                let hi = parse_value(q.range.1).expect("range high parses");
+                assert!(lo < hi, "{}: {:?}", p.name, q.range);
+                let inside = |v: &BigRational| &lo <= v && v <= &hi;
+                assert!(
+                    inside(&default_value(q)),
+                    "{}: default {}",
+                    p.name,
+                    q.default
+                );
+                for (_, name, value) in p.paper_params.iter().filter(|(_, n, _)| *n == q.name) {
+                    let v = parse_value(value).expect("paper value parses");
+                    assert!(inside(&v), "{}: {name} = {value}", p.name);
+                }
+            }
+        }
+    }
 }

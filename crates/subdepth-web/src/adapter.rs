@@ -1,272 +1,133 @@
-//! The seam where the depth table and the refinement view plug in.
-//!
-//! The UI asks this module only, and reads the depth report through its JSON (the shape of
-//! `subdepth depth --json`), so it never depends on the core's report types: the depth table
-//! comes from the core's `depth_request` module, the subdivision view from `refine` and
-//! `measure`.
+//! The core calls of the subdivision view and of `window.subdepth.depth`, with the core's own
+//! typed reports and errors: refinement (eq. 1 for curves, eq. 5 for surfaces) and its
+//! measurements (`subdepth_core::measure`).
 
-use serde_json::Value;
+use subdepth_core::measure::{Measurements, measure_curve, measure_surface};
+use subdepth_core::refine::{Grid, Polygon, refine, refine_grid};
+use subdepth_core::request::SchemeSpec;
 
-/// One cell of a depth table.
-#[derive(Clone, Debug, PartialEq)]
-pub struct DepthCell {
-    /// ε as given.
-    pub eps: String,
-    /// The theorem's `k` (paper: blocks of k0 steps; sound: steps), `None` where no depth exists.
-    pub k: Option<u64>,
-    /// Refinement steps, `None` where no depth exists.
-    pub steps: Option<u64>,
+/// `window.subdepth.depth(requestJson)`: the JSON of `subdepth depth --json`, or
+/// `{"error": …}`.
+pub fn depth_json(request: &str) -> String {
+    let req: subdepth_core::depth_request::DepthRequest = match serde_json::from_str(request) {
+        Ok(v) => v,
+        Err(e) => return crate::api::error_json(&format!("bad request: {e}")),
+    };
+    match req.run() {
+        Ok(r) => {
+            serde_json::to_string(&r).unwrap_or_else(|e| crate::api::error_json(&e.to_string()))
+        }
+        Err(e) => crate::api::error_json(&e.to_string()),
+    }
 }
 
-/// One row `k0` of a depth table.
-#[derive(Clone, Debug, PartialEq)]
-pub struct DepthRow {
-    /// Number of convolutions.
-    pub k0: usize,
-    /// The row's constant, exact.
-    pub constant: String,
-    /// The row's constant, decimal view.
-    pub constant_value: f64,
-    /// One cell per ε.
-    pub depths: Vec<DepthCell>,
-}
-
-/// A depth table as the UI shows it, with the JSON the core produced.
-#[derive(Clone, Debug, PartialEq)]
-pub struct DepthView {
-    /// The mode of every number (`"sound"` or `"paper"`).
-    pub mode: String,
-    /// What `k` counts, as the core says it.
-    pub k_counts: String,
-    /// γ, exact.
-    pub gamma: String,
-    /// β, exact.
-    pub beta: String,
-    /// Rows, `k0 = 1..=K`.
-    pub rows: Vec<DepthRow>,
-    /// The core's report as a JSON value (for `state()`).
-    pub json: Value,
-    /// The core's report serialised in its own field order, as `window.subdepth.depth`
-    /// returns it.
-    pub text: String,
-}
-
-/// One level of a refinement, measured by the core.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LevelRow {
-    /// The level `k`.
-    pub level: usize,
-    /// Number of points.
-    pub points: usize,
-    /// `‖Δf^k‖∞`.
-    pub diff_norm: f64,
-    /// The measured `‖F^{k+1} − F^k‖∞` (none at the deepest level).
-    pub step_norm: Option<f64>,
-    /// Theorem 1's bound `γ ‖Δf^k‖∞`.
-    pub step_bound: f64,
-}
-
-/// A refinement as the subdivision view draws it.
+/// A curve refinement as the subdivision view draws it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RefineView {
     /// The points of levels `0..=L`.
     pub levels: Vec<Vec<Vec<f64>>>,
-    /// Their measurements.
-    pub rows: Vec<LevelRow>,
+    /// The core's measurements of every level.
+    pub measure: Measurements<f64>,
+    /// Why fewer levels than asked were refined (an open polygon runs out of points), if so.
+    pub short: Option<String>,
 }
 
-fn exact_of(v: &Value) -> String {
-    v.get("exact")
-        .and_then(Value::as_str)
-        .map(str::to_string)
-        .or_else(|| v.as_str().map(str::to_string))
-        .unwrap_or_default()
+/// A surface refinement: the grids of levels `0..=L`, measured.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurfaceView {
+    /// The grids.
+    pub grids: Vec<Grid<f64>>,
+    /// The core's measurements.
+    pub measure: Measurements<f64>,
+    /// Why fewer levels than asked were refined, if so.
+    pub short: Option<String>,
 }
 
-impl DepthView {
-    /// Reads a depth report in the JSON shape of `subdepth depth --json`:
-    /// `{"mode", "gamma", "beta", "rows": [{"k0", "constant", "depths": [{"eps", "k", "steps"}]}]}`.
-    pub fn from_json(json: Value, text: String) -> Result<Self, String> {
-        let rows = json
-            .get("rows")
-            .and_then(Value::as_array)
-            .ok_or("depth report without rows")?
-            .iter()
-            .map(|r| {
-                let depths = r
-                    .get("depths")
-                    .and_then(Value::as_array)
-                    .map(|cells| {
-                        cells
-                            .iter()
-                            .map(|c| DepthCell {
-                                eps: c.get("eps").and_then(Value::as_str).unwrap_or("").into(),
-                                k: c.get("k").and_then(Value::as_u64),
-                                steps: c.get("steps").and_then(Value::as_u64),
-                            })
-                            .collect()
-                    })
-                    .unwrap_or_default();
-                let constant = r.get("constant").cloned().unwrap_or(Value::Null);
-                DepthRow {
-                    k0: r.get("k0").and_then(Value::as_u64).unwrap_or(0) as usize,
-                    constant: exact_of(&constant),
-                    constant_value: constant
-                        .get("value")
-                        .and_then(Value::as_f64)
-                        .unwrap_or(f64::NAN),
-                    depths,
-                }
-            })
-            .collect();
-        Ok(DepthView {
-            mode: json
-                .get("mode")
-                .and_then(Value::as_str)
-                .unwrap_or("?")
-                .into(),
-            k_counts: json
-                .get("k_counts")
-                .and_then(Value::as_str)
-                .unwrap_or("")
-                .into(),
-            gamma: exact_of(json.get("gamma").unwrap_or(&Value::Null)),
-            beta: exact_of(json.get("beta").unwrap_or(&Value::Null)),
-            rows,
-            json,
-            text,
-        })
-    }
-}
-
-/// Whether this build has the depth computation.
-pub const HAS_DEPTH: bool = true;
-
-/// Whether this build has the refinement view.
-pub const HAS_REFINE: bool = true;
-
-/// A depth computation in progress (sliced like the constants walk): the core's `DepthJob`.
-pub struct DepthTask {
-    job: Option<subdepth_core::depth_request::DepthJob>,
-    fraction: f64,
-}
-
-impl DepthTask {
-    /// Validates a request in the JSON shape of `subdepth depth --json`'s input and prepares
-    /// the computation.
-    pub fn start(request: &Value) -> Result<Self, String> {
-        let req: subdepth_core::depth_request::DepthRequest =
-            serde_json::from_value(request.clone()).map_err(|e| format!("bad request: {e}"))?;
-        let job = req.start().map_err(|e| e.to_string())?;
-        Ok(DepthTask {
-            job: Some(job),
-            fraction: 0.0,
-        })
-    }
-
-    /// Advances by at most `budget` class nodes; `Some` when finished.
-    pub fn step(&mut self, budget: u64) -> Option<Result<DepthView, String>> {
-        use subdepth_core::convolution::JobStatus;
-        let job = self.job.as_mut()?;
-        match job.step(budget) {
-            JobStatus::Running { fraction } => {
-                self.fraction = fraction;
-                None
-            }
-            JobStatus::Done => {
-                let job = self.job.take()?;
-                Some(job.finish().map_err(|e| e.to_string()).and_then(|report| {
-                    let text = serde_json::to_string(&report).map_err(|e| e.to_string())?;
-                    let json = serde_json::to_value(&report).map_err(|e| e.to_string())?;
-                    DepthView::from_json(json, text)
-                }))
-            }
-        }
-    }
-
-    /// Fraction done (0..1).
-    pub fn fraction(&self) -> f64 {
-        self.fraction
-    }
-}
-
-/// `window.subdepth.depth(requestJson)`.
-pub fn depth_json(request: &str) -> String {
-    let req: Value = match serde_json::from_str(request) {
-        Ok(v) => v,
-        Err(e) => return crate::api::error_json(&format!("bad request: {e}")),
-    };
-    let mut task = match DepthTask::start(&req) {
-        Ok(t) => t,
-        Err(e) => return crate::api::error_json(&e),
-    };
-    loop {
-        if let Some(done) = task.step(1 << 16) {
-            return match done {
-                Ok(v) => v.text,
-                Err(e) => crate::api::error_json(&e),
-            };
-        }
-    }
-}
-
-/// The refinement levels `0..=levels` of a polygon (`f64`) with their measurements, or why not.
-pub fn refine(
-    spec: &subdepth_core::request::SchemeSpec,
+/// The refinement levels `0..=levels` of a polygon with their measurements, or the core's
+/// reason why not. When the deepest levels cannot be computed (too few points of an open
+/// polygon) the deepest that can is returned, with the reason in `short`.
+pub fn refine_curve(
+    spec: &SchemeSpec,
     points: &[Vec<f64>],
     closed: bool,
     levels: usize,
 ) -> Result<RefineView, String> {
-    use subdepth_core::refine::{Polygon, refine};
     let (scheme, _) = spec.resolve().map_err(|e| e.to_string())?;
     let p = Polygon::new(points.to_vec(), closed).map_err(|e| e.to_string())?;
-    // The deepest level that fits (an open polygon runs out of points).
     let mut l = levels;
+    let mut short = None;
     let polys = loop {
         match refine(&scheme, &p, l) {
             Ok(v) => break v,
-            Err(_) if l > 0 => l -= 1,
+            Err(e) if l > 0 => {
+                short.get_or_insert_with(|| format!("level {levels}: {e}"));
+                l -= 1;
+            }
             Err(e) => return Err(e.to_string()),
         }
     };
-    let m = subdepth_core::measure::measure_curve(&scheme, &polys);
+    let measure = measure_curve(&scheme, &polys);
     Ok(RefineView {
         levels: polys.into_iter().map(|q| q.points).collect(),
-        rows: m
-            .levels
-            .iter()
-            .map(|r| LevelRow {
-                level: r.level,
-                points: r.points,
-                diff_norm: r.diff_norm,
-                step_norm: r.step_norm,
-                step_bound: r.step_bound,
-            })
-            .collect(),
+        measure,
+        short,
     })
+}
+
+/// The grids `0..=levels` of a `rows × cols` control grid (row-major points), measured.
+pub fn refine_surface(
+    spec: &SchemeSpec,
+    rows: usize,
+    cols: usize,
+    points: &[Vec<f64>],
+    closed: bool,
+    levels: usize,
+) -> Result<SurfaceView, String> {
+    let (scheme, _) = spec.resolve().map_err(|e| e.to_string())?;
+    let g = Grid::new(rows, cols, points.to_vec(), closed).map_err(|e| e.to_string())?;
+    let mut l = levels;
+    let mut short = None;
+    let grids = loop {
+        match refine_grid(&scheme, &g, l) {
+            Ok(v) => break v,
+            Err(e) if l > 0 => {
+                short.get_or_insert_with(|| format!("level {levels}: {e}"));
+                l -= 1;
+            }
+            Err(e) => return Err(e.to_string()),
+        }
+    };
+    let measure = measure_surface(&scheme, &grids);
+    Ok(SurfaceView {
+        grids,
+        measure,
+        short,
+    })
+}
+
+/// The control grid of the surface view: a 6 × 6 height map with a bump, `(x, y, z)` nodes.
+pub fn default_grid() -> (usize, usize, Vec<Vec<f64>>) {
+    let n = 6;
+    let pts = (0..n * n)
+        .map(|k| {
+            let (i, j) = ((k / n) as f64, (k % n) as f64);
+            let z = if (2.0..=3.0).contains(&i) && (2.0..=3.0).contains(&j) {
+                1.0
+            } else if (1.0..=4.0).contains(&i) && (1.0..=4.0).contains(&j) {
+                0.4
+            } else {
+                0.0
+            };
+            vec![i, j, z]
+        })
+        .collect();
+    (n, n, pts)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn reads_the_documented_shape() {
-        let json: Value = serde_json::from_str(
-            r#"{"mode": "paper", "k_counts": "blocks of k0 steps",
-                "gamma": {"exact": "1/4", "value": 0.25}, "beta": {"exact": "97/1000", "value": 0.097},
-                "rows": [{"k0": 1, "constant": {"exact": "1/2", "value": 0.5},
-                          "depths": [{"eps": "0.0008", "k": 6, "steps": 6}, {"eps": "1e-30", "k": null, "steps": null}]}]}"#,
-        )
-        .unwrap();
-        let v = DepthView::from_json(json, String::new()).unwrap();
-        assert_eq!(v.mode, "paper");
-        assert_eq!(v.gamma, "1/4");
-        assert_eq!(v.rows[0].constant, "1/2");
-        assert_eq!(v.rows[0].depths[0].steps, Some(6));
-        assert_eq!(v.rows[0].depths[1].k, None);
-        assert!(DepthView::from_json(serde_json::json!({}), String::new()).is_err());
-    }
+    use serde_json::Value;
 
     #[test]
     fn depth_is_the_cli_json() {
@@ -278,6 +139,7 @@ mod tests {
             .unwrap();
         assert_eq!(out, serde_json::to_string(&direct).unwrap());
         let v: Value = serde_json::from_str(&out).unwrap();
+        // Chaikin, paper mode: γ = 1/4, D_1 = 1/2, β = 0.097, ε = 0.0008 (Table 2's first cell).
         assert_eq!(v["rows"][0]["depths"][0]["k"], 6);
     }
 
@@ -288,8 +150,8 @@ mod tests {
             ..Default::default()
         };
         for mode in [subdepth_core::Mode::Sound, subdepth_core::Mode::Paper] {
-            let v: Value =
-                serde_json::from_str(&depth_json(&s.depth_request(mode).to_string())).unwrap();
+            let req = serde_json::to_string(&s.depth_request(mode)).unwrap();
+            let v: Value = serde_json::from_str(&depth_json(&req)).unwrap();
             assert_eq!(v["surface"], true, "{v}");
             assert_eq!(v["rows"].as_array().map(Vec::len), Some(5), "{v}");
         }
@@ -297,22 +159,52 @@ mod tests {
 
     #[test]
     fn refine_measures() {
-        let spec = subdepth_core::request::SchemeSpec {
+        let spec = SchemeSpec {
             scheme: Some("chaikin".into()),
             ..Default::default()
         };
         let tri = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0]];
-        let v = refine(&spec, &tri, true, 3).unwrap();
+        let v = refine_curve(&spec, &tri, true, 3).unwrap();
         assert_eq!(
             v.levels.iter().map(Vec::len).collect::<Vec<_>>(),
             [3, 6, 12, 24]
         );
-        assert_eq!(v.rows.len(), 4);
-        assert!(v.rows[0].step_norm.unwrap() <= v.rows[0].step_bound + 1e-12);
+        assert_eq!(v.measure.levels.len(), 4);
+        let l0 = &v.measure.levels[0];
+        assert!(l0.step_norm.unwrap() <= l0.step_bound + 1e-12, "Theorem 1");
+        assert!(v.short.is_none());
+        // An open polygon of 3 points runs out: fewer levels, and the core says why.
+        let open = refine_curve(
+            &SchemeSpec {
+                scheme: Some("dlg4".into()),
+                ..Default::default()
+            },
+            &tri,
+            false,
+            3,
+        );
+        match open {
+            Ok(v) => assert!(v.short.is_some() || v.levels.len() == 4),
+            Err(e) => assert!(!e.is_empty()),
+        }
     }
 
     #[test]
-    fn missing_features_are_errors_not_panics() {
+    fn surface_refines_the_grid() {
+        let spec = SchemeSpec {
+            scheme: Some("chaikin".into()),
+            ..Default::default()
+        };
+        let (r, c, pts) = default_grid();
+        let v = refine_surface(&spec, r, c, &pts, false, 2).unwrap();
+        assert_eq!(v.grids[0].rows, 6);
+        assert!(v.grids.last().unwrap().rows > 6);
+        assert_eq!(v.measure.kind, "surface");
+        assert!(v.measure.theorem1_violations().is_empty());
+    }
+
+    #[test]
+    fn bad_requests_are_errors_not_panics() {
         let v: Value = serde_json::from_str(&depth_json(r#"{"scheme": "chaikin"}"#)).unwrap();
         assert!(v["error"].is_string());
         let v: Value = serde_json::from_str(&depth_json("nope")).unwrap();

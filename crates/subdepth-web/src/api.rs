@@ -4,6 +4,7 @@
 //! Nothing here panics or throws: a bad request gives `{"error": "…"}`.
 
 use std::cell::RefCell;
+use std::collections::BTreeMap;
 
 use subdepth_core::request::{ConstantsReport, ConstantsRequest};
 
@@ -32,7 +33,8 @@ pub fn constants_json(request: &str) -> String {
     }
 }
 
-/// Runs a depth request (the core's `DepthRequest`) given as JSON; see [`crate::adapter`].
+/// Runs a depth request (the core's `DepthRequest`) given as JSON (the shape of
+/// `subdepth depth --json`), or `{"error": …}`.
 pub fn depth_json(request: &str) -> String {
     crate::adapter::depth_json(request)
 }
@@ -46,8 +48,25 @@ fn to_json<T: serde::Serialize>(v: &T) -> String {
 pub struct ShownState {
     /// The permalink fragment of the settings the tables belong to.
     pub permalink: String,
-    /// `"idle"`, `"running"`, `"done"` or `"error"`.
+    /// `"idle"`, `"running"`, `"done"`, `"error"` or `"cancelled"`.
     pub status: &'static str,
+    /// The constants job: `"idle"`, `"running"`, `"done"`, `"error"` or `"cancelled"`.
+    pub constants_status: &'static str,
+    /// The depth job, the same words.
+    pub depth_status: &'static str,
+    /// Fraction done of the job shown in the progress bar (0..1), while running.
+    pub fraction: Option<f64>,
+    /// Its expected remaining time in milliseconds, once known.
+    pub eta_ms: Option<f64>,
+    /// The result tab shown.
+    pub tab: String,
+    /// The last notice (toast) shown, e.g. "Copied the CSV table to the clipboard.".
+    pub notice: Option<String>,
+    /// The errors shown at input fields, by field (`a1[1]`, `w`, `beta`, `eps`, `K`, `rules`).
+    pub field_errors: BTreeMap<String, String>,
+    /// Where widgets are on the screen, by stable name: `[x, y, width, height]` in CSS
+    /// pixels (filled when `state()` is read).
+    pub widgets: BTreeMap<String, [f32; 4]>,
     /// The request behind the constants table.
     pub request: Option<ConstantsRequest>,
     /// The constants table, exactly as [`constants_json`] would return it.
@@ -73,18 +92,37 @@ pub struct ShownState {
 }
 
 thread_local! {
-    static SHOWN: RefCell<String> = RefCell::new(to_json(&ShownState { status: "idle", ..Default::default() }));
+    static SHOWN: RefCell<ShownState> = RefCell::new(ShownState { status: "idle", ..Default::default() });
+    static PLACES: RefCell<BTreeMap<String, [f32; 4]>> = const { RefCell::new(BTreeMap::new()) };
 }
 
 /// Records what the UI shows (called by the app whenever its tables change).
 pub fn publish(state: &ShownState) {
-    let json = to_json(state);
-    SHOWN.with(|s| *s.borrow_mut() = json);
+    SHOWN.with(|s| *s.borrow_mut() = state.clone());
 }
 
-/// The last published [`ShownState`] as JSON.
+/// Updates the permalink of the published state (every frame: it is never stale).
+pub fn publish_permalink(permalink: &str) {
+    SHOWN.with(|s| {
+        let mut s = s.borrow_mut();
+        if s.permalink != permalink {
+            s.permalink = permalink.to_string();
+        }
+    });
+}
+
+/// Records a widget's screen rectangle under a stable name (see [`ShownState::widgets`]).
+pub fn place(name: &str, rect: [f32; 4]) {
+    PLACES.with(|p| {
+        p.borrow_mut().insert(name.to_string(), rect);
+    });
+}
+
+/// The last published [`ShownState`] as JSON, with the widgets' current places.
 pub fn state_json() -> String {
-    SHOWN.with(|s| s.borrow().clone())
+    let mut s = SHOWN.with(|s| s.borrow().clone());
+    s.widgets = PLACES.with(|p| p.borrow().clone());
+    to_json(&s)
 }
 
 #[cfg(test)]

@@ -1,187 +1,54 @@
-//! The calculator's UI: mask editor, settings, tables, plot. It holds no mathematics: every
-//! number comes from `subdepth-core`; this file only lays them out.
+//! The calculator's frame: the top bar, the responsive layout (inputs left and result tabs
+//! right on wide screens, one column on a phone), the progress/status slot, toasts, and what
+//! `window.subdepth.state()` reports. The panels live in their own modules (`editor`,
+//! `settings_panel`, `tables`, `plot_panel`, `subdivision`, `help`); no mathematics here.
 
 use subdepth_core::Mode;
-use subdepth_core::exact::to_f64;
-use subdepth_core::expr::{Bindings, parse_expr, parse_value};
-use subdepth_core::presets::PRESETS;
-use subdepth_core::request::{ConstantsReport, ConstantsRequest};
-use subdepth_core::scheme::Scheme;
+use subdepth_core::depth_request::DepthReport;
+use subdepth_core::request::ConstantsReport;
+use web_time::{Duration, Instant};
 
-use crate::adapter::{DepthTask, DepthView};
 use crate::api::{ShownState, publish};
-use crate::compute::{Computation, FRAME_BUDGET};
-use crate::export;
-use crate::model::{Kind, PAGE_MAX_K0, Settings};
-use crate::plot;
+use crate::help::Topic;
+use crate::jobs::{Jobs, Phase};
+use crate::model::{Settings, Tab};
+use crate::validate::FieldErrors;
+use crate::widgets::{self, message_slot, place};
 
-/// The red of inline errors.
-const ERROR: egui::Color32 = egui::Color32::from_rgb(230, 70, 60);
+/// Screens at least this wide (points) get the two-pane layout.
+pub const WIDE: f32 = 860.0;
 
-/// Problems with what the user typed, found before computing.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Validation {
-    /// Per entry of `a0`, its error.
-    pub a0: Vec<Option<String>>,
-    /// Per entry of `a1`, its error.
-    pub a1: Vec<Option<String>>,
-    /// Per parameter, its error.
-    pub params: Vec<(String, String)>,
-    /// The eq. (2) / length verdict of the core: `Ok(())` when the rules form a scheme.
-    pub scheme: Result<(), String>,
-}
-
-impl Default for Validation {
-    fn default() -> Self {
-        Validation {
-            a0: Vec::new(),
-            a1: Vec::new(),
-            params: Vec::new(),
-            scheme: Ok(()),
-        }
-    }
-}
-
-impl Validation {
-    /// Checks every field with the core's parser, so each bad field gets its own message.
-    pub fn of(s: &Settings) -> Self {
-        let mut b = Bindings::new();
-        let mut params = Vec::new();
-        for (k, v) in &s.params {
-            match parse_value(v) {
-                Ok(x) => {
-                    b.insert(k.clone(), x);
-                }
-                Err(e) => params.push((k.clone(), format!("parameter {k}: {e}"))),
-            }
-        }
-        let field = |rule: &str, texts: &[String]| -> Vec<Option<String>> {
-            texts
-                .iter()
-                .enumerate()
-                .map(|(i, t)| parse_expr(t, &b).err().map(|e| format!("{rule}[{i}]: {e}")))
-                .collect()
-        };
-        let a0 = field("a0", &s.a0);
-        let a1 = field("a1", &s.a1);
-        let scheme = Scheme::parse(&s.a0, &s.a1, &b, false)
-            .map(|_| ())
-            .map_err(|e| e.to_string());
-        Validation {
-            a0,
-            a1,
-            params,
-            scheme,
-        }
-    }
-}
-
-/// Text for the user after an action (copy, download).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Notice(pub String);
-
-/// A depth table being computed, computed, or refused.
-pub enum DepthState {
-    /// Walking, in slices.
-    Running(Box<DepthTask>),
-    /// The table.
-    Done(Box<DepthView>),
-    /// Why there is no table (a bad ε or β, or a build without the depth module).
-    Failed(String),
-}
-
-impl DepthState {
-    fn start(req: &serde_json::Value) -> Self {
-        match DepthTask::start(req) {
-            Ok(t) => DepthState::Running(Box::new(t)),
-            Err(e) => DepthState::Failed(e),
-        }
-    }
-
-    /// Advances by about `budget` of wall time; true while running. `finish` gets the time of
-    /// the last step, which assembles the report in one call of the core, when it happens.
-    fn advance(
-        &mut self,
-        budget: web_time::Duration,
-        chunk: &mut u64,
-        finish: &mut web_time::Duration,
-    ) -> bool {
-        let DepthState::Running(task) = self else {
-            return false;
-        };
-        let t0 = web_time::Instant::now();
-        loop {
-            let t = web_time::Instant::now();
-            if let Some(done) = task.step(*chunk) {
-                *finish += t.elapsed();
-                *self = match done {
-                    Ok(v) => DepthState::Done(Box::new(v)),
-                    Err(e) => DepthState::Failed(e),
-                };
-                return false;
-            }
-            crate::compute::adapt_chunk(chunk, t.elapsed());
-            if t0.elapsed() >= budget {
-                return true;
-            }
-        }
-    }
-
-    /// The table, once computed.
-    pub fn view(&self) -> Option<&DepthView> {
-        match self {
-            DepthState::Done(v) => Some(v),
-            _ => None,
-        }
-    }
-}
+/// How long a toast stays.
+const TOAST: Duration = Duration::from_millis(3500);
 
 /// The calculator.
 pub struct CalcApp {
-    /// What the user set.
+    /// What the user set (the permalink encodes it).
     pub settings: Settings,
     /// Problems with a permalink that was opened.
     pub link_problems: Vec<String>,
-    request: Option<ConstantsRequest>,
-    computation: Computation,
-    validation: Validation,
+    pub(crate) jobs: Jobs,
+    pub(crate) errors: FieldErrors,
     validated: Option<Settings>,
     /// The last text copied (also handed to the clipboard).
     pub last_copy: Option<String>,
     /// The last file offered for download: (name, content).
     pub last_download: Option<(String, String)>,
-    notice: Notice,
+    /// The last notice, and since when it shows (a toast: it covers, never moves, widgets).
+    pub(crate) toast: Option<(String, Instant)>,
     theme_applied: Option<bool>,
-    /// The depth request of the table shown, and its state (the mode chosen).
-    depth_req: Option<serde_json::Value>,
-    depth: DepthState,
-    /// The same for the other mode, drawn dashed/solid beside it in the plot.
-    other_req: Option<serde_json::Value>,
-    other: DepthState,
-    chunk: u64,
-    /// Draw both modes in the depth plot.
-    pub both_modes: bool,
-    /// Index of the polygon point being dragged.
-    dragging: Option<usize>,
-    /// The longest computing slice of one frame.
-    max_slice: web_time::Duration,
-    /// Every computing slice of the current computation, in ms.
-    slices: Vec<f32>,
-    /// The longest depth-report assembly (one unsliced call of the core).
-    max_finish: web_time::Duration,
-    /// The subdivision view's centre and span, kept while dragging.
-    view_box: Option<[f64; 3]>,
-    /// The last refinement and what it was for.
-    #[allow(clippy::type_complexity)]
-    refined: Option<(
-        (
-            subdepth_core::request::SchemeSpec,
-            Vec<Vec<f64>>,
-            bool,
-            usize,
-        ),
-        Result<crate::adapter::RefineView, String>,
-    )>,
+    /// The explanation pinned by a click (or tap) on a symbol.
+    pub(crate) pinned: Option<Topic>,
+    pub(crate) plot: crate::plot_panel::PlotState,
+    pub(crate) sub: crate::subdivision::SubdivisionState,
+    /// Show the results as text (the DOM mirror) on the page.
+    pub text_view: bool,
+    /// The K field's text, and the K it was written for.
+    pub(crate) k_text: String,
+    pub(crate) k_text_for: Option<usize>,
+    /// An expensive K waiting for the user's confirmation.
+    pub(crate) k_pending: Option<usize>,
+    published: Option<(String, &'static str, &'static str)>,
 }
 
 impl Default for CalcApp {
@@ -196,26 +63,21 @@ impl CalcApp {
         CalcApp {
             settings,
             link_problems: Vec::new(),
-            request: None,
-            computation: Computation::Failed(String::new()),
-            validation: Validation::default(),
+            jobs: Jobs::default(),
+            errors: FieldErrors::default(),
             validated: None,
             last_copy: None,
             last_download: None,
-            notice: Notice::default(),
+            toast: None,
             theme_applied: None,
-            depth_req: None,
-            depth: DepthState::Failed(String::new()),
-            other_req: None,
-            other: DepthState::Failed(String::new()),
-            chunk: 256,
-            both_modes: true,
-            dragging: None,
-            view_box: None,
-            max_slice: web_time::Duration::ZERO,
-            slices: Vec::new(),
-            max_finish: web_time::Duration::ZERO,
-            refined: None,
+            pinned: None,
+            plot: Default::default(),
+            sub: Default::default(),
+            text_view: false,
+            k_text: String::new(),
+            k_text_for: None,
+            k_pending: None,
+            published: None,
         }
     }
 
@@ -227,14 +89,33 @@ impl CalcApp {
         app
     }
 
-    /// The report currently shown, if the computation is done.
+    /// The constants report shown, once computed.
     pub fn report(&self) -> Option<&ConstantsReport> {
-        self.computation.report()
+        match self.jobs.constants() {
+            Phase::Done(r, _) => Some(r),
+            _ => None,
+        }
     }
 
-    /// The depth table shown, if computed.
-    pub fn depth_view(&self) -> Option<&DepthView> {
-        self.depth.view()
+    /// The depth table shown (the chosen mode), once computed.
+    pub fn depth_report(&self) -> Option<&DepthReport> {
+        match self.jobs.depth() {
+            Phase::Done(r, _) => Some(r),
+            _ => None,
+        }
+    }
+
+    /// The depth table of the other mode, once computed (drawn beside it in the plot).
+    pub fn other_report(&self) -> Option<&DepthReport> {
+        match self.jobs.other() {
+            Phase::Done(r, _) => Some(r),
+            _ => None,
+        }
+    }
+
+    /// The field errors shown.
+    pub fn field_errors(&self) -> &FieldErrors {
+        &self.errors
     }
 
     /// The permalink fragment of the current settings.
@@ -242,827 +123,437 @@ impl CalcApp {
         self.settings.to_fragment()
     }
 
-    /// Starts a new computation when the settings changed, and advances the current one by at
-    /// most one frame's budget. Returns true while computing.
+    /// The longest time one frame spent computing so far.
+    pub fn max_slice(&self) -> Duration {
+        self.jobs.stats.max
+    }
+
+    /// Cancels the running computations (the Cancel button).
+    pub fn cancel(&mut self) {
+        if self.jobs.cancel() {
+            self.publish();
+        }
+    }
+
+    /// Validates the fields, submits the requests (a changed one cancels and restarts its job)
+    /// and advances the jobs by at most one frame's budget. Returns true while computing.
     pub fn tick(&mut self) -> bool {
         if self.validated.as_ref() != Some(&self.settings) {
-            self.validation = Validation::of(&self.settings);
+            self.errors = FieldErrors::of(&self.settings);
             self.validated = Some(self.settings.clone());
-        }
-        let req = self.settings.constants_request();
-        if self.request.as_ref() != Some(&req) {
-            self.slices.clear();
-            self.computation = Computation::start(&req);
-            self.request = Some(req);
-            self.publish();
         }
         let mode = self.settings.mode;
         let other_mode = match mode {
             Mode::Sound => Mode::Paper,
             Mode::Paper => Mode::Sound,
         };
+        let creq = self.settings.constants_request();
         let dreq = self.settings.depth_request(mode);
-        if self.depth_req.as_ref() != Some(&dreq) {
-            self.depth = DepthState::start(&dreq);
-            self.depth_req = Some(dreq);
-            self.publish();
-        }
         let oreq = self
+            .settings
             .both_modes
             .then(|| self.settings.depth_request(other_mode));
-        if self.other_req != oreq {
-            self.other = match &oreq {
-                Some(r) => DepthState::start(r),
-                None => DepthState::Failed(String::new()),
-            };
-            self.other_req = oreq;
-        }
-        // The constants first, then the depth table, then the other mode, in one frame budget.
-        let t0 = web_time::Instant::now();
-        let was_running = self.shown_running();
-        let mut running = self.computation.advance(FRAME_BUDGET);
-        let mut finish = web_time::Duration::ZERO;
-        if !running {
-            let left = FRAME_BUDGET.saturating_sub(t0.elapsed());
-            running = self.depth.advance(left, &mut self.chunk, &mut finish);
-        }
-        if !running {
-            let left = FRAME_BUDGET.saturating_sub(t0.elapsed());
-            running = self.other.advance(left, &mut self.chunk, &mut finish);
-        }
-        // The walks are sliced here; the depth report's assembly is one call of the core.
-        let took = t0.elapsed().saturating_sub(finish);
-        if was_running || running {
-            self.max_slice = self.max_slice.max(took);
-            self.slices.push(took.as_secs_f32() * 1e3);
-            self.max_finish = self.max_finish.max(finish);
-        }
-        if was_running && !self.shown_running() {
-            self.publish();
-        }
+        self.jobs.submit(&creq, &dreq, oreq.as_ref());
+        let running = self.jobs.poll();
+        self.publish();
         running
     }
 
-    /// Whether a table shown (constants or depth) is still being computed.
-    fn shown_running(&self) -> bool {
-        matches!(self.computation, Computation::Running { .. })
-            || matches!(self.depth, DepthState::Running(_))
+    fn status_word<T>(p: &Phase<'_, T>) -> &'static str {
+        match p {
+            Phase::Idle => "idle",
+            Phase::Running(_) => "running",
+            Phase::Done(..) => "done",
+            Phase::Failed(_) => "error",
+            Phase::Cancelled => "cancelled",
+        }
     }
 
-    /// The longest time one frame spent computing so far.
-    pub fn max_slice(&self) -> web_time::Duration {
-        self.max_slice
-    }
-
-    fn publish(&self) {
-        let (status, error) = match &self.computation {
-            Computation::Failed(e) => ("error", Some(e.clone())),
-            _ if self.shown_running() => ("running", None),
-            _ => ("done", None),
+    /// Publishes what `window.subdepth.state()` returns, when it changed (the permalink and
+    /// progress are refreshed every frame).
+    fn publish(&mut self) {
+        let c = self.jobs.constants();
+        let d = self.jobs.depth();
+        let (cs, ds) = (Self::status_word(&c), Self::status_word(&d));
+        let fragment = self.fragment();
+        let progress = match (&c, &d) {
+            (Phase::Running(p), _) | (_, Phase::Running(p)) => Some(*p),
+            _ => None,
         };
+        let key = (fragment.clone(), cs, ds);
+        if self.published.as_ref() == Some(&key) && progress.is_none() {
+            crate::api::publish_permalink(&fragment);
+            return;
+        }
+        let status = match (cs, ds) {
+            ("error", _) => "error",
+            ("running", _) | (_, "running") => "running",
+            ("cancelled", _) | (_, "cancelled") => "cancelled",
+            ("idle", _) => "idle",
+            _ => "done",
+        };
+        let mut field_errors = std::collections::BTreeMap::new();
+        let e = &self.errors;
+        for (rule, v) in [("a0", &e.a0), ("a1", &e.a1)] {
+            for (i, m) in v.iter().enumerate() {
+                if let Some(m) = m {
+                    field_errors.insert(format!("{rule}[{i}]"), m.clone());
+                }
+            }
+        }
+        for (k, m) in &e.params {
+            field_errors.insert(k.clone(), m.clone());
+        }
+        for (k, m) in [
+            ("rules", &e.rules),
+            ("beta", &e.beta),
+            ("eps", &e.eps),
+            ("K", &e.k),
+        ] {
+            if let Some(m) = m {
+                field_errors.insert(k.into(), m.clone());
+            }
+        }
+        let stats = &self.jobs.stats;
         publish(&ShownState {
-            permalink: self.fragment(),
+            permalink: fragment,
             status,
-            request: self.request.clone(),
+            constants_status: cs,
+            depth_status: ds,
+            fraction: progress.map(|p| p.fraction),
+            eta_ms: progress.and_then(|p| p.eta).map(|d| d.as_secs_f64() * 1e3),
+            tab: self.settings.tab.as_str().into(),
+            notice: self.toast.as_ref().map(|t| t.0.clone()),
+            field_errors,
+            request: self.jobs.constants_request().cloned(),
             constants: self.report().cloned(),
-            depth_request: self.depth_req.clone(),
-            depth: self.depth.view().map(|v| v.json.clone()),
-            depth_error: match &self.depth {
-                DepthState::Failed(e) => Some(e.clone()),
+            depth_request: self
+                .jobs
+                .depth_request()
+                .and_then(|r| serde_json::to_value(r).ok()),
+            depth: self
+                .depth_report()
+                .and_then(|r| serde_json::to_value(r).ok()),
+            depth_error: match d {
+                Phase::Failed(e) => Some(e.to_string()),
                 _ => None,
             },
-            error,
-            slice_ms_max: self.max_slice.as_secs_f64() * 1e3,
+            error: match c {
+                Phase::Failed(e) => Some(e.to_string()),
+                _ => None,
+            },
+            slice_ms_max: stats.max.as_secs_f64() * 1e3,
             slice_ms_p90: {
-                let mut v = self.slices.clone();
+                let mut v = stats.slices.clone();
                 v.sort_by(f32::total_cmp);
                 v.get(v.len() * 9 / 10).copied().unwrap_or(0.0) as f64
             },
-            slices: self.slices.len(),
-            depth_finish_ms_max: self.max_finish.as_secs_f64() * 1e3,
+            slices: stats.slices.len(),
+            depth_finish_ms_max: stats.max_finish.as_secs_f64() * 1e3,
+            widgets: Default::default(),
         });
+        self.published = Some(key);
     }
 
-    fn copy(&mut self, ctx: &egui::Context, what: &str, text: String) {
+    /// Copies `text` and says so in a toast.
+    pub(crate) fn copy(&mut self, ctx: &egui::Context, what: &str, text: String) {
         ctx.copy_text(text.clone());
         self.last_copy = Some(text);
-        self.notice = Notice(format!("Copied the {what} to the clipboard."));
+        self.notify(format!("Copied the {what} to the clipboard."));
     }
 
-    fn download(&mut self, name: &str, mime: &str, content: String) {
+    /// Offers a file download and says so in a toast.
+    pub(crate) fn download(&mut self, name: &str, mime: &str, content: String) {
         #[cfg(target_arch = "wasm32")]
         crate::web::download(name, mime, &content);
         let _ = mime;
-        self.notice = Notice(format!("Downloaded {name}."));
+        self.notify(format!("Downloaded {name}."));
         self.last_download = Some((name.to_string(), content));
+    }
+
+    pub(crate) fn notify(&mut self, text: String) {
+        self.toast = Some((text, Instant::now()));
+        self.published = None;
+    }
+
+    fn apply_style(&mut self, ctx: &egui::Context) {
+        if self.theme_applied == Some(self.settings.dark) {
+            return;
+        }
+        ctx.set_theme(if self.settings.dark {
+            egui::Theme::Dark
+        } else {
+            egui::Theme::Light
+        });
+        // Text at least 13 px; labels do not catch a swipe as a text selection, so a drag
+        // that starts on text scrolls (copying is what the Copy buttons and the text view
+        // are for).
+        for theme in [egui::Theme::Dark, egui::Theme::Light] {
+            ctx.style_mut_of(theme, |style| {
+                use egui::{FontFamily::Proportional, FontId, TextStyle};
+                style.text_styles = [
+                    (TextStyle::Heading, FontId::new(21.0, Proportional)),
+                    (TextStyle::Body, FontId::new(15.0, Proportional)),
+                    (
+                        TextStyle::Monospace,
+                        FontId::new(14.0, egui::FontFamily::Monospace),
+                    ),
+                    (TextStyle::Button, FontId::new(15.0, Proportional)),
+                    (TextStyle::Small, FontId::new(13.0, Proportional)),
+                ]
+                .into();
+                style.interaction.selectable_labels = false;
+                style.spacing.item_spacing = egui::vec2(8.0, 6.0);
+                style.spacing.interact_size.y = 26.0;
+                style.spacing.scroll.bar_width = 10.0;
+            });
+        }
+        self.theme_applied = Some(self.settings.dark);
     }
 
     /// The whole page.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        if self.theme_applied != Some(self.settings.dark) {
-            ctx.set_theme(if self.settings.dark {
-                egui::Theme::Dark
-            } else {
-                egui::Theme::Light
-            });
-            self.theme_applied = Some(self.settings.dark);
-        }
+        self.apply_style(&ctx);
         if self.tick() {
             ctx.request_repaint();
         }
         egui::CentralPanel::default().show(ui, |ui| {
             self.top_bar(ui);
             ui.separator();
+            let width = ui.available_width();
+            if width >= WIDE {
+                self.two_panes(ui);
+            } else {
+                egui::ScrollArea::vertical()
+                    .id_salt("page")
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| {
+                        self.inputs(ui);
+                        ui.separator();
+                        self.results(ui);
+                    });
+            }
+        });
+        self.toast_ui(&ctx);
+    }
+
+    fn two_panes(&mut self, ui: &mut egui::Ui) {
+        let avail = ui.available_rect_before_wrap();
+        let left_w = (avail.width() * 0.36).clamp(360.0, 470.0);
+        let left = egui::Rect::from_min_size(avail.min, egui::vec2(left_w, avail.height()));
+        let right = egui::Rect::from_min_max(egui::pos2(left.max.x + 12.0, avail.min.y), avail.max);
+        ui.scope_builder(egui::UiBuilder::new().max_rect(left), |ui| {
             egui::ScrollArea::vertical()
+                .id_salt("inputs")
                 .auto_shrink([false, false])
                 .show(ui, |ui| {
-                    ui.set_max_width(ui.available_width().min(980.0));
-                    for p in &self.link_problems {
-                        ui.colored_label(ERROR, format!("Permalink: {p}"));
-                    }
-                    egui::CollapsingHeader::new("Scheme")
-                        .default_open(true)
-                        .show(ui, |ui| self.scheme_editor(ui));
-                    egui::CollapsingHeader::new("Settings")
-                        .default_open(true)
-                        .show(ui, |ui| self.settings_ui(ui));
-                    egui::CollapsingHeader::new("Constants")
-                        .default_open(true)
-                        .show(ui, |ui| self.constants_ui(ui));
-                    egui::CollapsingHeader::new("Depth table")
-                        .default_open(true)
-                        .show(ui, |ui| self.depth_ui(ui));
-                    egui::CollapsingHeader::new("Plot")
-                        .default_open(true)
-                        .show(ui, |ui| self.plot_ui(ui));
-                    egui::CollapsingHeader::new("Subdivision")
-                        .default_open(true)
-                        .show(ui, |ui| self.subdivision_ui(ui));
-                    ui.add_space(8.0);
-                    ui.small(
-                        "Method: Shahzad, Khan, Ghaffar, Mustafa, Nisar, Baleanu, Symmetry 2020, 12, 66. \
-                         All numbers are exact rationals from subdepth-core.",
-                    );
+                    ui.set_width(left_w - 14.0);
+                    self.inputs(ui);
                 });
         });
+        ui.painter().vline(
+            left.max.x + 5.0,
+            avail.y_range(),
+            ui.visuals().widgets.noninteractive.bg_stroke,
+        );
+        ui.scope_builder(egui::UiBuilder::new().max_rect(right), |ui| {
+            egui::ScrollArea::vertical()
+                .id_salt("results")
+                .auto_shrink([false, false])
+                .show(ui, |ui| {
+                    ui.set_width(right.width() - 14.0);
+                    self.results(ui);
+                });
+        });
+        ui.allocate_rect(avail, egui::Sense::hover());
     }
 
     fn top_bar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             ui.heading("subdepth");
             ui.label("subdivision depth calculator");
-            let theme = if self.settings.dark {
-                "Light theme"
-            } else {
-                "Dark theme"
-            };
-            if ui.button(theme).clicked() {
-                self.settings.dark = !self.settings.dark;
-            }
-            if ui.button("Copy permalink").clicked() {
-                let link = format!("#{}", self.fragment());
-                let full = crate::platform_url(&link);
-                self.copy(&ui.ctx().clone(), "permalink", full);
-            }
-        });
-        if !self.notice.0.is_empty() {
-            ui.small(&self.notice.0);
-        }
-    }
-
-    fn scheme_editor(&mut self, ui: &mut egui::Ui) {
-        let active = self.settings.active_preset();
-        let shown = match (active, &self.settings.preset) {
-            (Some(p), _) => p.name.to_string(),
-            (None, Some(name)) => format!("{name} (edited)"),
-            (None, None) => "typed by hand".to_string(),
-        };
-        ui.horizontal_wrapped(|ui| {
-            let label = ui.label("Preset:");
-            egui::ComboBox::from_id_salt("preset")
-                .selected_text(shown)
-                .show_ui(ui, |ui| {
-                    for p in PRESETS {
-                        if ui
-                            .selectable_label(active.map(|a| a.name) == Some(p.name), p.name)
-                            .on_hover_text(p.title)
-                            .clicked()
-                        {
-                            self.settings.load_preset(p);
-                        }
-                    }
-                })
-                .response
-                .labelled_by(label.id);
-        });
-        if let Some(p) = active {
-            ui.small(format!("{} — {}", p.title, p.source));
-            // The values the paper's tables used (found by recomputing them), one click each.
-            if !p.paper_params.is_empty() {
-                ui.horizontal_wrapped(|ui| {
-                    ui.small("Paper's values:");
-                    let mut seen: Vec<(&str, &str)> = Vec::new();
-                    for (_, name, value) in p.paper_params {
-                        let tables: Vec<String> = p
-                            .paper_params
-                            .iter()
-                            .filter(|(_, n, v)| n == name && v == value)
-                            .map(|(t, _, _)| t.to_string())
-                            .collect();
-                        if seen.contains(&(name, value)) {
-                            continue;
-                        }
-                        seen.push((name, value));
-                        if ui
-                            .small_button(format!(
-                                "{name} = {value} (Tables {})",
-                                tables.join(", ")
-                            ))
-                            .clicked()
-                        {
-                            self.settings
-                                .params
-                                .insert(name.to_string(), value.to_string());
-                        }
-                    }
-                });
-            }
-        }
-        // Parameters: a slider for exploring, an exact text for the value used.
-        let names: Vec<String> = self.settings.params.keys().cloned().collect();
-        for name in names {
-            ui.horizontal_wrapped(|ui| {
-                let label = ui.label(format!("{name} ="));
-                let text = self.settings.params.get_mut(&name).expect("listed");
-                let bad = self.validation.params.iter().any(|(k, _)| *k == name);
-                ui.add(
-                    egui::TextEdit::singleline(text)
-                        .desired_width(90.0)
-                        .text_color_opt(bad.then_some(ERROR)),
-                )
-                .labelled_by(label.id);
-                let mut x = parse_value(text).map(|v| to_f64(&v)).unwrap_or(0.0);
-                let hi = (x.abs() * 2.0).max(0.25);
-                let slider = ui
-                    .add(egui::Slider::new(&mut x, -hi..=hi).show_value(false))
-                    .on_hover_text(format!("slider for {name}"));
-                if slider.changed() {
-                    *text = short_decimal(x);
-                }
-            });
-        }
-        for (_, e) in &self.validation.params {
-            ui.colored_label(ERROR, e);
-        }
-        // The two rules, one field per coefficient.
-        for rule in 0..2 {
-            let name = if rule == 0 { "a0" } else { "a1" };
-            let what = if rule == 0 { "even rule" } else { "odd rule" };
-            ui.label(format!("{name} ({what})"));
-            ui.horizontal_wrapped(|ui| {
-                let errors = if rule == 0 {
-                    self.validation.a0.clone()
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                let theme = if self.settings.dark {
+                    "Light theme"
                 } else {
-                    self.validation.a1.clone()
+                    "Dark theme"
                 };
-                let texts = if rule == 0 {
-                    &mut self.settings.a0
-                } else {
-                    &mut self.settings.a1
-                };
-                for (i, t) in texts.iter_mut().enumerate() {
-                    let bad = errors.get(i).is_some_and(|e| e.is_some());
-                    let label = ui.small(format!("{name}[{i}]"));
-                    ui.add(
-                        egui::TextEdit::singleline(t)
-                            .desired_width(64.0)
-                            .text_color_opt(bad.then_some(ERROR)),
-                    )
-                    .labelled_by(label.id);
+                if ui.button(theme).clicked() {
+                    self.settings.dark = !self.settings.dark;
                 }
-                if ui
-                    .small_button("+")
-                    .on_hover_text(format!("add an entry to {name}"))
-                    .clicked()
-                {
-                    texts.push("0".into());
-                }
-                if texts.len() > 1
-                    && ui
-                        .small_button("−")
-                        .on_hover_text(format!("remove the last entry of {name}"))
-                        .clicked()
-                {
-                    texts.pop();
-                }
-            });
-            let errors = if rule == 0 {
-                &self.validation.a0
-            } else {
-                &self.validation.a1
-            };
-            for e in errors.iter().flatten() {
-                ui.colored_label(ERROR, e);
-            }
-        }
-        let entry_errors = self
-            .validation
-            .a0
-            .iter()
-            .chain(&self.validation.a1)
-            .any(|e| e.is_some());
-        match &self.validation.scheme {
-            Ok(()) => {
-                ui.label("eq. (2) holds: Σ a0 = Σ a1 = 1");
-            }
-            Err(e) if !entry_errors => {
-                ui.colored_label(ERROR, format!("eq. (2) check: {e}"));
-            }
-            Err(_) => {}
-        }
-    }
-
-    fn settings_ui(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
-            let label = ui.label("K (max k0):");
-            ui.add(egui::DragValue::new(&mut self.settings.k0).range(1..=PAGE_MAX_K0))
-                .labelled_by(label.id);
-        });
-        ui.small(format!(
-            "K is capped at {PAGE_MAX_K0}: the walk visits 2^(K+1) residue classes, so each +1 doubles the time."
-        ));
-        ui.horizontal_wrapped(|ui| {
-            ui.label("Mode:");
-            ui.radio_value(&mut self.settings.mode, Mode::Sound, "sound")
-                .on_hover_text("valid bounds: the true difference operator");
-            ui.radio_value(&mut self.settings.mode, Mode::Paper, "paper")
-                .on_hover_text("the paper's numbers exactly as published (Tables 1 and 7)");
-        });
-        ui.small(match self.settings.mode {
-            Mode::Sound => "Sound mode: the norms of the true difference operator, valid upper bounds.",
-            Mode::Paper => "Paper mode: reproduces the published tables; for k0 ≥ 2 these are not always bounds.",
-        });
-        ui.horizontal_wrapped(|ui| {
-            ui.label("Kind:");
-            ui.radio_value(&mut self.settings.kind, Kind::Curve, "curve (D_k0)");
-            ui.radio_value(
-                &mut self.settings.kind,
-                Kind::Surface,
-                "surface (F_k0, G_k0)",
-            );
-        });
-        ui.horizontal_wrapped(|ui| {
-            let label = ui.label(if self.settings.kind == Kind::Curve {
-                "β:"
-            } else {
-                "β (β1 = β2 = β3):"
-            });
-            ui.add(egui::TextEdit::singleline(&mut self.settings.beta).desired_width(90.0))
-                .labelled_by(label.id);
-            let label = ui.label("ε values:");
-            ui.add(egui::TextEdit::singleline(&mut self.settings.eps).desired_width(220.0))
-                .labelled_by(label.id);
-        });
-    }
-
-    fn constants_ui(&mut self, ui: &mut egui::Ui) {
-        match &self.computation {
-            Computation::Failed(e) => {
-                ui.colored_label(ERROR, e);
-                return;
-            }
-            Computation::Running { .. } => {
-                ui.add(
-                    egui::ProgressBar::new(self.computation.fraction() as f32)
-                        .show_percentage()
-                        .text(format!("computing k0 = 1..{} …", self.settings.k0)),
-                );
-                return;
-            }
-            Computation::Done(_) => {}
-        }
-        let Some(report) = self.report().cloned() else {
-            return;
-        };
-        let table = export::constants_table(&report, self.settings.kind);
-        ui.strong(&table.caption);
-        show_table(ui, "constants", &table);
-        let fc = match self.settings.kind {
-            Kind::Curve => report.first_contractive.curve,
-            Kind::Surface => report.first_contractive.surface,
-        };
-        ui.small(match fc {
-            Some(k) => format!("First contractive k0 ({} mode): {k}", report.mode),
-            None => format!(
-                "No k0 ≤ {} is contractive ({} mode): no depth bound from these constants.",
-                report.k0, report.mode
-            ),
-        });
-        ui.horizontal_wrapped(|ui| {
-            let ctx = ui.ctx().clone();
-            if ui.button("Copy CSV").clicked() {
-                self.copy(&ctx, "CSV table", export::to_csv(&table));
-            }
-            if ui.button("Copy LaTeX").clicked() {
-                self.copy(&ctx, "LaTeX table", export::to_latex(&table));
-            }
-            if ui.button("Copy JSON").clicked() {
-                self.copy(&ctx, "JSON report", export::to_json(&report));
-            }
-        });
-    }
-
-    fn depth_ui(&mut self, ui: &mut egui::Ui) {
-        let view = match &self.depth {
-            DepthState::Failed(e) => {
-                if crate::adapter::HAS_DEPTH {
-                    ui.colored_label(ERROR, e);
-                } else {
-                    ui.small(e);
-                }
-                return;
-            }
-            DepthState::Running(t) => {
-                ui.add(
-                    egui::ProgressBar::new(t.fraction() as f32)
-                        .show_percentage()
-                        .text("computing the depth table …"),
-                );
-                return;
-            }
-            DepthState::Done(v) => v.as_ref().clone(),
-        };
-        let table = export::depth_table(&view);
-        ui.strong(&table.caption);
-        ui.small(format!(
-            "γ = {}, β = {}; {} mode: k counts {}. A cell reads k × k0 = steps in paper mode.",
-            view.gamma, view.beta, view.mode, view.k_counts
-        ));
-        show_table(ui, "depth", &table);
-        ui.horizontal_wrapped(|ui| {
-            let ctx = ui.ctx().clone();
-            if ui.button("Copy depth CSV").clicked() {
-                self.copy(&ctx, "depth CSV", export::to_csv(&table));
-            }
-            if ui.button("Copy depth LaTeX").clicked() {
-                self.copy(&ctx, "depth LaTeX", export::to_latex(&table));
-            }
-            if ui.button("Copy depth JSON").clicked() {
-                let json = serde_json::to_string_pretty(&view.json).unwrap_or_default();
-                self.copy(&ctx, "depth JSON", json);
-            }
-        });
-    }
-
-    fn subdivision_ui(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
-            ui.checkbox(&mut self.settings.closed, "closed polygon");
-            let label = ui.label("levels:");
-            ui.add(
-                egui::DragValue::new(&mut self.settings.levels).range(0..=crate::model::MAX_LEVELS),
-            )
-            .labelled_by(label.id);
-            if ui.button("Add point").clicked() && self.settings.polygon.len() < 64 {
-                let last = *self.settings.polygon.last().unwrap_or(&[0.0, 0.0]);
-                let first = *self.settings.polygon.first().unwrap_or(&[1.0, 0.0]);
-                self.settings.polygon.push([
-                    round3((last[0] + first[0]) / 2.0 + 0.2),
-                    round3((last[1] + first[1]) / 2.0 - 0.2),
-                ]);
-            }
-            if self.settings.polygon.len() > 2 && ui.button("Remove point").clicked() {
-                self.settings.polygon.pop();
-            }
-            if ui.button("Reset polygon").clicked() {
-                self.settings.polygon = crate::model::default_polygon();
-            }
-        });
-        if self.settings.kind == Kind::Curve {
-            ui.checkbox(
-                &mut self.settings.beta_from_polygon,
-                "use this polygon's β for the depth table",
-            );
-        }
-        ui.small("Drag the points. The refined polygons are drawn level by level.");
-        let w = ui.available_width().clamp(200.0, 900.0);
-        let h = (w * 0.7).clamp(180.0, 480.0);
-        let (rect, resp) = ui.allocate_exact_size(egui::vec2(w, h), egui::Sense::click_and_drag());
-        let painter = ui.painter_at(rect);
-        let visuals = ui.visuals().clone();
-        painter.rect_filled(rect, 4.0, visuals.extreme_bg_color);
-        // The view: the polygon's bounding box, fixed while dragging so that the point follows.
-        let pts = &self.settings.polygon;
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for p in pts {
-            for d in 0..2 {
-                lo[d] = lo[d].min(p[d]);
-                hi[d] = hi[d].max(p[d]);
-            }
-        }
-        let view = match (self.dragging, self.view_box) {
-            (Some(_), Some(v)) => v,
-            _ => {
-                let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-6) * 1.3;
-                let v = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, span];
-                self.view_box = Some(v);
-                v
-            }
-        };
-        let scale = (rect.width().min(rect.height()) as f64) / view[2];
-        let to_screen = |p: [f64; 2]| {
-            rect.center()
-                + egui::vec2(
-                    ((p[0] - view[0]) * scale) as f32,
-                    (-(p[1] - view[1]) * scale) as f32,
-                )
-        };
-        let to_world = |q: egui::Pos2| {
-            let d = q - rect.center();
-            [view[0] + d.x as f64 / scale, view[1] - d.y as f64 / scale]
-        };
-        // Refinement levels, from the core.
-        let spec = self.settings.scheme_spec();
-        let pts_f: Vec<Vec<f64>> = pts.iter().map(|p| p.to_vec()).collect();
-        let key = (
-            spec.clone(),
-            pts_f.clone(),
-            self.settings.closed,
-            self.settings.levels,
-        );
-        if self.refined.as_ref().map(|r| &r.0) != Some(&key) {
-            let r =
-                crate::adapter::refine(&spec, &pts_f, self.settings.closed, self.settings.levels);
-            self.refined = Some((key, r));
-        }
-        let refined = self
-            .refined
-            .as_ref()
-            .map(|r| r.1.clone())
-            .expect("just set");
-        match &refined {
-            Ok(view) => {
-                let levels = &view.levels;
-                let n = levels.len().max(1);
-                for (k, level) in levels.iter().enumerate().skip(1) {
-                    let t = k as f32 / n as f32;
-                    let color = egui::Color32::from_rgb(
-                        (60.0 + 180.0 * t) as u8,
-                        (120.0 + 60.0 * t) as u8,
-                        (230.0 - 150.0 * t) as u8,
+                let r = ui
+                    .toggle_value(&mut self.text_view, "Text view")
+                    .on_hover_text(
+                        "Show the results as plain HTML tables (for screen readers and copying)",
                     );
-                    let mut line: Vec<egui::Pos2> = level
-                        .iter()
-                        .filter(|p| p.len() >= 2)
-                        .map(|p| to_screen([p[0], p[1]]))
-                        .collect();
-                    if self.settings.closed
-                        && let Some(&f) = line.first()
-                    {
-                        line.push(f);
-                    }
-                    painter.add(egui::Shape::line(line, egui::Stroke::new(1.0 + t, color)));
+                place("text-view", r.rect);
+                let r = ui.button("Copy permalink");
+                place("copy-permalink", r.rect);
+                if r.clicked() {
+                    let full = crate::platform_url(&format!("#{}", self.fragment()));
+                    self.copy(&ui.ctx().clone(), "permalink", full);
                 }
-            }
-            Err(e) => {
-                painter.text(
-                    rect.left_top() + egui::vec2(8.0, 8.0),
-                    egui::Align2::LEFT_TOP,
-                    e,
-                    egui::FontId::proportional(12.0),
-                    visuals.weak_text_color(),
-                );
-            }
-        }
-        // The control polygon and its handles.
-        let fg = visuals.text_color();
-        let mut ctrl: Vec<egui::Pos2> = pts.iter().map(|p| to_screen(*p)).collect();
-        if self.settings.closed
-            && let Some(&f) = ctrl.first()
-        {
-            ctrl.push(f);
-        }
-        painter.add(egui::Shape::dashed_line(
-            &ctrl,
-            egui::Stroke::new(1.0, fg),
-            6.0,
-            4.0,
-        ));
-        for (i, p) in pts.iter().enumerate() {
-            let r = if self.dragging == Some(i) { 7.0 } else { 5.0 };
-            painter.circle_filled(to_screen(*p), r, egui::Color32::from_rgb(230, 120, 40));
-        }
-        if resp.drag_started()
-            && let Some(pos) = resp.interact_pointer_pos()
-        {
-            self.dragging = pts
-                .iter()
-                .enumerate()
-                .map(|(i, p)| (i, to_screen(*p).distance(pos)))
-                .filter(|(_, d)| *d < 18.0)
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .map(|(i, _)| i);
-        }
-        if resp.dragged()
-            && let (Some(i), Some(pos)) = (self.dragging, resp.interact_pointer_pos())
-        {
-            let w = to_world(pos);
-            self.settings.polygon[i] = [round3(w[0]), round3(w[1])];
-        }
-        if resp.drag_stopped() {
-            self.dragging = None;
-        }
-        if let Ok(view) = &refined {
-            self.measurements_ui(ui, view);
-        }
-    }
-
-    /// The core's per-level measurements beside Theorem 1's bound, with the depth marked.
-    fn measurements_ui(&self, ui: &mut egui::Ui, view: &crate::adapter::RefineView) {
-        // The depth of the first ε: the fewest refinement steps over the rows of the table.
-        let mark = self.depth.view().and_then(|d| {
-            let eps = d.rows.first()?.depths.first()?.eps.clone();
-            let (steps, k0) = d
-                .rows
-                .iter()
-                .filter_map(|r| Some((r.depths.first()?.steps?, r.k0)))
-                .min()?;
-            Some((steps as usize, k0, eps, d.mode.clone()))
+            });
         });
-        ui.strong("Measured ||F^{k+1} − F^k||∞ against Theorem 1's bound γ||Δf^k||∞");
-        egui::ScrollArea::horizontal()
-            .id_salt("measure-scroll")
+    }
+
+    /// The left pane (or the top of the phone's column): explanation, scheme, settings.
+    pub(crate) fn inputs(&mut self, ui: &mut egui::Ui) {
+        let problems = self.link_problems.join("; ");
+        if !problems.is_empty() {
+            message_slot(ui, 2, Some((&format!("Permalink: {problems}"), true)));
+        }
+        egui::CollapsingHeader::new("What this computes")
+            .id_salt("about")
+            .default_open(false)
             .show(ui, |ui| {
-                egui::Grid::new("measure").striped(true).show(ui, |ui| {
-                    for h in [
-                        "k",
-                        "points",
-                        "||Δf^k||∞",
-                        "||F^{k+1} − F^k||∞",
-                        "γ||Δf^k||∞",
-                        "",
-                    ] {
-                        ui.strong(h);
-                    }
-                    ui.end_row();
-                    for r in &view.rows {
-                        ui.label(r.level.to_string());
-                        ui.label(r.points.to_string());
-                        ui.label(export::decimal(r.diff_norm));
-                        ui.label(r.step_norm.map(export::decimal).unwrap_or_default());
-                        ui.label(export::decimal(r.step_bound));
-                        match &mark {
-                            Some((steps, k0, eps, mode)) if *steps == r.level => {
-                                ui.label(format!("<- depth for ε = {eps} ({mode}, k0 = {k0})"));
-                            }
-                            _ => {
-                                ui.label("");
-                            }
-                        }
-                        ui.end_row();
-                    }
-                });
+                ui.label(crate::help::ABOUT);
             });
-        if let Some((steps, _, eps, _)) = &mark
-            && *steps >= view.rows.len()
-        {
-            ui.small(format!(
-                "The depth for ε = {eps} is {steps} steps, deeper than the levels drawn."
-            ));
-        }
+        ui.add_space(4.0);
+        ui.strong("Scheme");
+        self.scheme_editor(ui);
+        ui.add_space(6.0);
+        ui.strong("Settings");
+        self.settings_ui(ui);
     }
 
-    /// The figure the plot section shows.
-    pub fn figure(&self) -> Option<plot::Figure> {
-        if let Some(view) = self.depth.view() {
-            let mut series = depth_series(view);
-            if let Some(other) = self.other.view() {
-                series.extend(depth_series(other));
+    /// The right pane (or the bottom of the phone's column): status, tabs, the tab.
+    pub(crate) fn results(&mut self, ui: &mut egui::Ui) {
+        self.status_ui(ui);
+        ui.horizontal_wrapped(|ui| {
+            for t in Tab::ALL {
+                let r = ui.selectable_value(&mut self.settings.tab, t, t.title());
+                place(&format!("tab-{}", t.as_str()), r.rect);
             }
-            return Some(plot::Figure {
-                title: format!(
-                    "Depth against ε ({})",
-                    if self.other.view().is_some() {
-                        "solid: sound mode, dashed: paper mode".to_string()
-                    } else {
-                        format!("{} mode", view.mode)
-                    }
-                ),
-                x_label: "ε (log scale)".into(),
-                y_label: "refinement steps".into(),
-                log_x: true,
-                log_y: false,
-                series,
-            });
+        });
+        // The pinned explanation (a tap on a symbol), in a slot of fixed height.
+        let pinned = self.pinned.map(|t| t.text());
+        let r = message_slot(
+            ui,
+            3,
+            pinned.map(|t| (t, false)).or(Some((
+                "Hover or tap a symbol or column header for what it means.",
+                false,
+            ))),
+        );
+        place("help-slot", r.rect);
+        ui.separator();
+        match self.settings.tab {
+            Tab::Constants => self.constants_ui(ui),
+            Tab::Depth => self.depth_ui(ui),
+            Tab::Plot => self.plot_ui(ui),
+            Tab::Subdivision => self.subdivision_ui(ui),
         }
-        let report = self.report()?;
-        let mode = report.mode.as_str();
-        let points: Vec<(f64, f64)> = match self.settings.kind {
-            Kind::Curve => report
-                .curve
-                .iter()
-                .map(|c| (c.k0 as f64, c.d.value()))
-                .collect(),
-            Kind::Surface => report
-                .surface
-                .iter()
-                .map(|c| (c.k0 as f64, c.fg.value()))
-                .collect(),
-        };
-        let name = match self.settings.kind {
-            Kind::Curve => "D_k0",
-            Kind::Surface => "F_k0 G_k0",
-        };
-        Some(plot::Figure {
-            title: format!("{name} against k0 ({mode} mode)"),
-            x_label: "k0".into(),
-            y_label: format!("{name} (log scale)"),
-            log_x: false,
-            log_y: true,
-            series: vec![plot::Series {
-                label: format!("{name} ({mode})"),
-                points,
-                dashed: report.mode == Mode::Paper,
-                color: 0,
-            }],
-        })
     }
 
-    fn plot_ui(&mut self, ui: &mut egui::Ui) {
-        let Some(fig) = self.figure() else {
-            ui.small("The plot appears when the constants are computed.");
+    /// One fixed-height line: progress (percentage, ETA, Cancel), or what was done, or
+    /// "Cancelled".
+    fn status_ui(&mut self, ui: &mut egui::Ui) {
+        let h = 30.0;
+        let w = ui.available_width();
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(w, h), egui::Sense::hover());
+        let mut child = ui.new_child(
+            egui::UiBuilder::new()
+                .max_rect(rect)
+                .layout(egui::Layout::left_to_right(egui::Align::Center)),
+        );
+        let ui = &mut child;
+        let running = match (self.jobs.constants(), self.jobs.depth()) {
+            (Phase::Running(p), _) => Some(("constants", p)),
+            (_, Phase::Running(p)) => Some(("depth table", p)),
+            _ => None,
+        };
+        let mode = self.settings.mode.as_str();
+        if let Some((what, p)) = running {
+            let cancel = ui.button("Cancel");
+            place("cancel", cancel.rect);
+            if cancel.clicked() {
+                self.cancel();
+                return;
+            }
+            let eta = match p.eta {
+                Some(t) => format!(", about {} left", seconds(t)),
+                None => String::new(),
+            };
+            let text = format!(
+                "Computing the {what} ({mode}, K = {}): {:.0} %{eta}",
+                self.settings.k0,
+                p.fraction * 100.0
+            );
+            let bar = ui.add(
+                egui::ProgressBar::new(p.fraction as f32)
+                    .text(text.clone())
+                    .desired_width(ui.available_width()),
+            );
+            bar.widget_info(|| {
+                egui::WidgetInfo::labeled(egui::Role::ProgressIndicator, true, &text)
+            });
+            place("progress", bar.rect);
+            return;
+        }
+        let cancelled = matches!(self.jobs.constants(), Phase::Cancelled)
+            || matches!(self.jobs.depth(), Phase::Cancelled);
+        if cancelled {
+            let again = ui.button("Compute again");
+            place("compute-again", again.rect);
+            ui.colored_label(
+                widgets::ERROR,
+                "Cancelled: the tables below are incomplete.",
+            );
+            if again.clicked() {
+                self.jobs.restart();
+            }
+            return;
+        }
+        let text = match (self.jobs.constants(), self.jobs.depth()) {
+            (Phase::Done(_, t1), Phase::Done(_, t2)) => {
+                format!(
+                    "Done in {} ({mode} mode, K = {}).",
+                    seconds(t1 + t2),
+                    self.settings.k0
+                )
+            }
+            (Phase::Done(_, t1), _) => format!("Constants done in {} ({mode} mode).", seconds(t1)),
+            (Phase::Failed(_), _) if self.errors.any() => {
+                "Nothing computed: fix the field marked in red.".to_string()
+            }
+            (Phase::Failed(e), _) => format!("Nothing computed: {e}"),
+            _ => String::new(),
+        };
+        ui.label(text);
+    }
+
+    fn toast_ui(&mut self, ctx: &egui::Context) {
+        let Some((text, since)) = self.toast.clone() else {
             return;
         };
-        let w = ui.available_width().clamp(200.0, 900.0);
-        let h = (w * 0.6).clamp(180.0, 420.0);
-        let (rect, _) = ui.allocate_exact_size(egui::vec2(w, h), egui::Sense::hover());
-        plot::paint(ui.painter(), rect, &fig, self.settings.dark);
-        if crate::adapter::HAS_DEPTH {
-            ui.checkbox(&mut self.both_modes, "also draw the other mode");
+        if since.elapsed() > TOAST {
+            self.toast = None;
+            self.published = None;
+            return;
         }
-        if ui.button("Download SVG").clicked() {
-            let svg = plot::to_svg(&fig, (800, 500));
-            self.download("subdepth-plot.svg", "image/svg+xml", svg);
-        }
-    }
-}
-
-/// One line per k0 of a depth table: refinement steps against ε (the core's ε text read as a
-/// float only to place the point).
-fn depth_series(view: &DepthView) -> Vec<plot::Series> {
-    view.rows
-        .iter()
-        .map(|r| plot::Series {
-            label: format!("k0 = {} ({})", r.k0, view.mode),
-            points: r
-                .depths
-                .iter()
-                .filter_map(|c| {
-                    let eps = parse_value(&c.eps).ok().map(|v| to_f64(&v))?;
-                    Some((eps, c.steps? as f64))
-                })
-                .collect(),
-            dashed: view.mode == "paper",
-            color: r.k0.saturating_sub(1),
-        })
-        .collect()
-}
-
-/// Rounds a dragged coordinate to 3 decimals, so that the permalink stays short and exact.
-fn round3(x: f64) -> f64 {
-    (x * 1000.0).round() / 1000.0
-}
-
-/// A short exact decimal for a slider value (4 significant decimals).
-fn short_decimal(x: f64) -> String {
-    let s = format!("{x:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s.is_empty() || s == "-0" {
-        "0".into()
-    } else {
-        s.into()
-    }
-}
-
-/// Draws a table (header row and cells) in a horizontally scrolling striped grid.
-fn show_table(ui: &mut egui::Ui, id: &str, table: &export::Table) {
-    egui::ScrollArea::horizontal()
-        .id_salt(format!("{id}-scroll"))
-        .show(ui, |ui| {
-            egui::Grid::new(id)
-                .striped(true)
-                .num_columns(table.header.len())
-                .show(ui, |ui| {
-                    for h in &table.header {
-                        ui.strong(h);
-                    }
-                    ui.end_row();
-                    for r in &table.rows {
-                        for c in r {
-                            ui.label(c);
-                        }
-                        ui.end_row();
-                    }
+        ctx.request_repaint_after(Duration::from_millis(250));
+        egui::Area::new(egui::Id::unique("toast"))
+            .order(egui::Order::Foreground)
+            .anchor(egui::Align2::CENTER_BOTTOM, egui::vec2(0.0, -24.0))
+            .interactable(false)
+            .show(ctx, |ui| {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.label(text);
                 });
-        });
+            });
+    }
+}
+
+/// A duration for people: `0.42 s`, `12 s`, `3 min 20 s`.
+pub fn seconds(d: Duration) -> String {
+    let s = d.as_secs_f64();
+    if s < 10.0 {
+        format!("{s:.2} s")
+    } else if s < 120.0 {
+        format!("{s:.0} s")
+    } else {
+        format!("{} min {} s", (s / 60.0) as u64, (s % 60.0) as u64)
+    }
 }

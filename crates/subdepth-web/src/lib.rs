@@ -9,11 +9,21 @@ pub mod adapter;
 pub mod api;
 pub mod app;
 pub mod compute;
+pub mod editor;
 pub mod export;
+pub mod help;
+pub mod jobs;
+pub mod mirror;
 pub mod model;
 pub mod plot;
+pub mod plot_panel;
+pub mod settings_panel;
+pub mod subdivision;
+pub mod tables;
+pub mod validate;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+pub mod widgets;
 
 /// The full URL for a fragment `#…`: the page's own address on the web, the fragment natively.
 pub fn platform_url(fragment: &str) -> String {

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 
 use subdepth_core::Mode;
 use subdepth_core::constants::MAX_K0;
+use subdepth_core::depth_request::{DepthRequest, PolygonInput};
 use subdepth_core::presets::{PRESETS, Preset, preset};
 use subdepth_core::request::{ConstantsRequest, ParamValue, SchemeSpec};
 
@@ -18,8 +19,12 @@ pub const PAGE_MAX_K0: usize = MAX_K0;
 /// The most refinement levels the subdivision view draws.
 pub const MAX_LEVELS: usize = 8;
 
+/// K from which the page asks before walking: `2^(K+1)` residue classes take seconds.
+pub const CONFIRM_K0: usize = 17;
+
 /// Curves (`D_k0`) or surfaces (`F_k0`, `G_k0`, their constant).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Kind {
     /// Curves: Lemma 1, `D_k0`.
     #[default]
@@ -38,8 +43,50 @@ impl Kind {
     }
 }
 
-/// Everything the user can set; the permalink encodes all of it.
-#[derive(Clone, Debug, PartialEq)]
+/// The result tabs of the right-hand pane (wide screens) or below the inputs (phones).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Tab {
+    /// The constants table (`D_k0` or `F_k0`, `G_k0`).
+    #[default]
+    Constants,
+    /// The depth table (Theorems 1-6).
+    Depth,
+    /// The plots.
+    Plot,
+    /// The subdivision view (refined polygons, measured).
+    Subdivision,
+}
+
+impl Tab {
+    /// Every tab, in the order shown.
+    pub const ALL: [Tab; 4] = [Tab::Constants, Tab::Depth, Tab::Plot, Tab::Subdivision];
+
+    /// The permalink key value and accessible name's stem.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Tab::Constants => "constants",
+            Tab::Depth => "depth",
+            Tab::Plot => "plot",
+            Tab::Subdivision => "subdivision",
+        }
+    }
+
+    /// The tab's title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Tab::Constants => "Constants",
+            Tab::Depth => "Depth",
+            Tab::Plot => "Plot",
+            Tab::Subdivision => "Subdivision",
+        }
+    }
+}
+
+/// Everything the user can set; the permalink encodes all of it (old links, which lack the
+/// newer keys, load with their defaults).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct Settings {
     /// The preset the rules came from (`None`: typed by hand).
     pub preset: Option<String>,
@@ -69,6 +116,10 @@ pub struct Settings {
     pub closed: bool,
     /// Levels of refinement shown.
     pub levels: usize,
+    /// The result tab shown.
+    pub tab: Tab,
+    /// Draw the other mode beside the chosen one in the depth plot.
+    pub both_modes: bool,
 }
 
 /// The control polygon shown first: a pentagon.
@@ -93,6 +144,8 @@ impl Default for Settings {
             polygon: default_polygon(),
             closed: true,
             levels: 4,
+            tab: Tab::Constants,
+            both_modes: true,
         };
         s.load_preset(preset(DEFAULT_PRESET).expect("default preset exists"));
         s
@@ -164,28 +217,27 @@ impl Settings {
             .collect()
     }
 
-    /// The depth request (the JSON input of `subdepth depth --json`) for `mode`.
-    pub fn depth_request(&self, mode: Mode) -> serde_json::Value {
-        let mut v = serde_json::to_value(self.scheme_spec()).unwrap_or_default();
-        if let Some(o) = v.as_object_mut() {
-            o.retain(|_, x| !x.is_null());
-            o.insert("k0".into(), self.k0.into());
-            o.insert("mode".into(), mode.as_str().into());
-            o.insert("surface".into(), (self.kind == Kind::Surface).into());
-            o.insert("eps".into(), self.eps_list().into());
-            if self.beta_from_polygon && self.kind == Kind::Curve {
-                let pts: Vec<Vec<String>> = self
-                    .polygon
-                    .iter()
-                    .map(|p| p.iter().map(|x| format!("{x}")).collect())
-                    .collect();
-                o.insert("polygon".into(), serde_json::json!(pts));
-                o.insert("closed".into(), self.closed.into());
-            } else {
-                o.insert("beta".into(), self.beta.trim().into());
-            }
+    /// The depth request (the input of `subdepth depth --json`) for `mode`.
+    pub fn depth_request(&self, mode: Mode) -> DepthRequest {
+        let from_polygon = self.beta_from_polygon && self.kind == Kind::Curve;
+        DepthRequest {
+            scheme: self.scheme_spec(),
+            beta: (!from_polygon).then(|| self.beta.trim().to_string()),
+            polygon: from_polygon.then(|| {
+                PolygonInput::Curve(
+                    self.polygon
+                        .iter()
+                        .map(|p| p.iter().map(|x| format!("{x}")).collect())
+                        .collect(),
+                )
+            }),
+            closed: from_polygon && self.closed,
+            eps: self.eps_list(),
+            k0: Some(self.k0),
+            mode: Some(mode),
+            surface: self.kind == Kind::Surface,
+            ..Default::default()
         }
-        v
     }
 
     /// The permalink fragment (without `#`): `scheme=dlm3&mode=paper&K=5&…`.
@@ -223,6 +275,12 @@ impl Settings {
             "theme".into(),
             if self.dark { "dark" } else { "light" }.into(),
         ));
+        if self.tab != Tab::default() {
+            parts.push(("tab".into(), self.tab.as_str().into()));
+        }
+        if !self.both_modes {
+            parts.push(("both".into(), "0".into()));
+        }
         parts
             .iter()
             .map(|(k, v)| format!("{}={}", encode(k), encode(v)))
@@ -310,6 +368,17 @@ impl Settings {
         }
         if let Some(t) = get("theme") {
             s.dark = t != "light";
+        }
+        if let Some(t) = get("tab") {
+            match Tab::ALL.iter().find(|x| x.as_str() == t) {
+                Some(x) => s.tab = *x,
+                None => problems.push(format!(
+                    "unknown tab '{t}' (constants, depth, plot or subdivision)"
+                )),
+            }
+        }
+        if let Some(b) = get("both") {
+            s.both_modes = b != "0";
         }
         (s, problems)
     }
@@ -402,17 +471,41 @@ mod tests {
             eps: "1e-3, 2^-20".into(),
             ..Default::default()
         };
-        let v = s.depth_request(Mode::Paper);
+        let r = s.depth_request(Mode::Paper);
+        assert_eq!(r.scheme.scheme.as_deref(), Some("chaikin"));
+        assert_eq!(r.mode, Some(Mode::Paper));
+        assert_eq!(r.eps, ["1e-3", "2^-20"]);
+        assert_eq!(r.beta.as_deref(), Some("1/10"));
+        assert!(r.scheme.a0.is_none());
+        let v = serde_json::to_value(&r).unwrap();
         assert_eq!(v["scheme"], "chaikin");
-        assert_eq!(v["mode"], "paper");
         assert_eq!(v["eps"], serde_json::json!(["1e-3", "2^-20"]));
-        assert_eq!(v["beta"], "1/10");
-        assert!(v.get("a0").is_none());
         s.beta_from_polygon = true;
-        let v = s.depth_request(Mode::Sound);
+        let v = serde_json::to_value(s.depth_request(Mode::Sound)).unwrap();
         assert_eq!(v["polygon"][1], serde_json::json!(["1", "0"]));
         assert_eq!(v["closed"], true);
-        assert!(v.get("beta").is_none());
+        assert!(v["beta"].is_null());
+    }
+
+    #[test]
+    fn old_links_load_and_new_keys_round_trip() {
+        // A link written before the tabs existed.
+        let (s, problems) = Settings::from_fragment(
+            "scheme=dlg4&p.w=3/40&mode=paper&K=7&kind=curve&beta=1/10&eps=1e-3&poly=0,0;1,0&closed=1&levels=4&theme=dark",
+        );
+        assert!(problems.is_empty(), "{problems:?}");
+        assert_eq!((s.tab, s.both_modes, s.k0), (Tab::Constants, true, 7));
+        let t = Settings {
+            tab: Tab::Plot,
+            both_modes: false,
+            ..s
+        };
+        let (u, problems) = Settings::from_fragment(&t.to_fragment());
+        assert!(problems.is_empty(), "{problems:?}");
+        assert_eq!(u, t);
+        // The struct is also plain serde data.
+        let json = serde_json::to_string(&t).unwrap();
+        assert_eq!(serde_json::from_str::<Settings>(&json).unwrap(), t);
     }
 
     #[test]

@@ -36,6 +36,19 @@ pub struct Figure {
     pub log_y: bool,
     /// The lines.
     pub series: Vec<Series>,
+    /// Draw the legend inside the plot (the SVG); the page draws its own, outside.
+    pub legend: bool,
+}
+
+/// A data point as drawn: which series, its value, and where it is in the figure's pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drawn {
+    /// Index into [`Figure::series`].
+    pub series: usize,
+    /// The data point.
+    pub point: (f64, f64),
+    /// Its position, in pixels from the figure's top left corner.
+    pub at: (i32, i32),
 }
 
 /// Colours of a figure.
@@ -80,6 +93,12 @@ const LINE_COLORS: [RGBColor; 8] = [
     RGBColor(23, 190, 207),
 ];
 
+/// The colour of line `i` (as the legend shows it).
+pub fn line_color(i: usize) -> egui::Color32 {
+    let c = LINE_COLORS[i % LINE_COLORS.len()];
+    egui::Color32::from_rgb(c.0, c.1, c.2)
+}
+
 fn usable(f: &Figure, (x, y): (f64, f64)) -> bool {
     x.is_finite() && y.is_finite() && (!f.log_x || x > 0.0) && (!f.log_y || y > 0.0)
 }
@@ -92,11 +111,16 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> std::ops::Range<f64> {
         return if log { 0.1..10.0 } else { 0.0..1.0 };
     }
     if log {
-        if hi <= lo * 1.0001 {
-            lo /= 2.0;
-            hi *= 2.0;
+        // Whole decades, at least one, so that the axis has real decade ticks.
+        let mut a = 10f64.powf(lo.log10().floor());
+        let mut b = 10f64.powf(hi.log10().ceil());
+        if b <= a * 1.0001 {
+            a /= 10.0;
+            b *= 10.0;
         }
-        lo / 1.3..hi * 1.3
+        lo = a;
+        hi = b;
+        lo..hi
     } else {
         if hi - lo < 1e-12 {
             lo -= 1.0;
@@ -105,6 +129,24 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> std::ops::Range<f64> {
         let pad = (hi - lo) * 0.05;
         lo - pad..hi + pad
     }
+}
+
+/// The decades `10^k` in `r` (every second or third one when there are many): the ticks of a
+/// log axis.
+pub fn decades(r: &std::ops::Range<f64>) -> Vec<f64> {
+    if !(r.start > 0.0 && r.end > r.start && r.end.is_finite()) {
+        return Vec::new();
+    }
+    let (a, b) = (
+        r.start.log10().round().clamp(-300.0, 300.0) as i32,
+        r.end.log10().round().clamp(-300.0, 300.0) as i32,
+    );
+    let n = (b - a).max(1);
+    let step = (n + 7) / 8;
+    (a..=b)
+        .filter(|k| (k - a) % step == 0)
+        .map(|k| 10f64.powi(k))
+        .collect()
 }
 
 /// A tick label: `1e-5` on a log axis, a short decimal otherwise.
@@ -121,12 +163,12 @@ fn tick(v: f64, log: bool) -> String {
     if s == "-0" { "0".into() } else { s.into() }
 }
 
-/// Draws `fig` on any plotters drawing area.
+/// Draws `fig` on any plotters drawing area; returns every data point drawn and where.
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
     pal: Palette,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+) -> Result<Vec<Drawn>, DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&pal.background)?;
     let pts = || {
         fig.series
@@ -136,12 +178,14 @@ pub fn draw<DB: DrawingBackend>(
     };
     let xr = range(pts().map(|p| p.0), fig.log_x);
     let yr = range(pts().map(|p| p.1), fig.log_y);
+    let (xd, yd) = (decades(&xr), decades(&yr));
     let text = |size: u32| ("sans-serif", size).into_font().color(&pal.foreground);
     let mut b = ChartBuilder::on(root);
     b.caption(&fig.title, text(15))
-        .margin(8)
-        .x_label_area_size(34)
-        .y_label_area_size(52);
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(56);
+    let mut drawn = Vec::new();
     // The four axis combinations have four coordinate types: one generic body serves them all.
     macro_rules! body {
         ($chart:expr) => {{
@@ -150,16 +194,16 @@ pub fn draw<DB: DrawingBackend>(
                 .configure_mesh()
                 .x_desc(fig.x_label.as_str())
                 .y_desc(fig.y_label.as_str())
-                .label_style(text(12))
+                .label_style(text(13))
                 .axis_style(pal.foreground)
                 .bold_line_style(pal.grid)
                 .light_line_style(pal.background)
-                .x_labels(6)
-                .y_labels(6)
+                .x_labels(8)
+                .y_labels(8)
                 .x_label_formatter(&|v: &f64| tick(*v, fig.log_x))
                 .y_label_formatter(&|v: &f64| tick(*v, fig.log_y))
                 .draw()?;
-            for s in &fig.series {
+            for (i, s) in fig.series.iter().enumerate() {
                 let color = LINE_COLORS[s.color % LINE_COLORS.len()];
                 let data: Vec<(f64, f64)> = s
                     .points
@@ -167,6 +211,9 @@ pub fn draw<DB: DrawingBackend>(
                     .copied()
                     .filter(|p| usable(fig, *p))
                     .collect();
+                if data.is_empty() {
+                    continue;
+                }
                 let style = ShapeStyle::from(color).stroke_width(2);
                 let anno = if s.dashed {
                     chart.draw_series(DashedLineSeries::new(data.clone(), 6, 4, style))?
@@ -181,9 +228,33 @@ pub fn draw<DB: DrawingBackend>(
                         + PathElement::new(vec![(0, 0), (8 - gap / 2, 0)], st)
                         + PathElement::new(vec![(8 + gap / 2, 0), (16, 0)], st)
                 });
-                chart.draw_series(data.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+                // A marker shape per colour, so that lines lying on top of each other show.
+                let shape = s.color % 4;
+                let filled = color.filled();
+                let thin = ShapeStyle::from(color).stroke_width(2);
+                chart.draw_series(data.iter().map(|&p| {
+                    let e = EmptyElement::at(p);
+                    match shape {
+                        0 => e + Circle::new((0, 0), 4, filled).into_dyn(),
+                        1 => e + Rectangle::new([(-4, -4), (4, 4)], thin).into_dyn(),
+                        2 => e + TriangleMarker::new((0, 0), 5, filled).into_dyn(),
+                        _ => e + Cross::new((0, 0), 5, thin).into_dyn(),
+                    }
+                }))?;
+                for &p in &data {
+                    drawn.push(Drawn {
+                        series: i,
+                        point: p,
+                        at: chart.backend_coord(&p),
+                    });
+                }
             }
-            if !fig.series.is_empty() {
+            if fig.legend
+                && fig
+                    .series
+                    .iter()
+                    .any(|s| s.points.iter().any(|p| usable(fig, *p)))
+            {
                 chart
                     .configure_series_labels()
                     .background_style(pal.background.mix(0.85))
@@ -196,12 +267,15 @@ pub fn draw<DB: DrawingBackend>(
     }
     match (fig.log_x, fig.log_y) {
         (false, false) => body!(b.build_cartesian_2d(xr, yr)?),
-        (true, false) => body!(b.build_cartesian_2d(xr.log_scale(), yr)?),
-        (false, true) => body!(b.build_cartesian_2d(xr, yr.log_scale())?),
-        (true, true) => body!(b.build_cartesian_2d(xr.log_scale(), yr.log_scale())?),
+        (true, false) => body!(b.build_cartesian_2d(xr.log_scale().with_key_points(xd), yr)?),
+        (false, true) => body!(b.build_cartesian_2d(xr, yr.log_scale().with_key_points(yd))?),
+        (true, true) => body!(b.build_cartesian_2d(
+            xr.log_scale().with_key_points(xd),
+            yr.log_scale().with_key_points(yd)
+        )?),
     }
     root.present()?;
-    Ok(())
+    Ok(drawn)
 }
 
 /// Natively, gives plotters' font layer (`ab_glyph`) egui's bundled sans-serif font, once.
@@ -227,7 +301,7 @@ pub fn to_svg(fig: &Figure, size: (u32, u32)) -> String {
     let mut out = String::new();
     {
         let root = SvgOut(SVGBackend::with_string(&mut out, size)).into_drawing_area();
-        if let Err(e) = draw(&root, fig, Palette::new(false)) {
+        if let Err(e) = draw(&root, fig, Palette::new(false)).map(|_| ()) {
             return format!("<!-- plot failed: {e} -->");
         }
     }
@@ -320,8 +394,13 @@ impl DrawingBackend for SvgOut<'_> {
     }
 }
 
-/// Paints `fig` into `rect` of `painter`.
-pub fn paint(painter: &egui::Painter, rect: egui::Rect, fig: &Figure, dark: bool) {
+/// Paints `fig` into `rect` of `painter`; returns the data points drawn, in screen positions.
+pub fn paint(
+    painter: &egui::Painter,
+    rect: egui::Rect,
+    fig: &Figure,
+    dark: bool,
+) -> Vec<(Drawn, egui::Pos2)> {
     #[cfg(not(target_arch = "wasm32"))]
     ensure_font();
     let backend = EguiBackend {
@@ -330,7 +409,11 @@ pub fn paint(painter: &egui::Painter, rect: egui::Rect, fig: &Figure, dark: bool
     };
     let root = backend.into_drawing_area();
     // Drawing on a painter cannot fail; an error would only mean an empty plot.
-    let _ = draw(&root, fig, Palette::new(dark));
+    draw(&root, fig, Palette::new(dark))
+        .unwrap_or_default()
+        .into_iter()
+        .map(|d| (d, rect.min + egui::vec2(d.at.0 as f32, d.at.1 as f32)))
+        .collect()
 }
 
 /// A plotters backend onto an egui painter: one plotters pixel is one egui point.
@@ -519,6 +602,7 @@ mod tests {
                 dashed: false,
                 color: 0,
             }],
+            legend: true,
         }
     }
 
@@ -529,6 +613,14 @@ mod tests {
         assert!(svg.contains("D_k0 (sound)"));
         assert!(svg.contains("<polyline") || svg.contains("<path"));
         assert_eq!(tick(1e-5, true), "1e-5");
+        // The D_k0 axis of 1/2 .. 1/8 spans the decades 0.1 and 1 (real log ticks).
+        let r = range([0.5, 0.125].into_iter(), true);
+        assert_eq!(decades(&r), [0.1, 1.0]);
+        assert_eq!(
+            decades(&(1e-11..1e-3)),
+            [1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3]
+        );
+        assert_eq!(decades(&(1e-20..1.0)).len(), 7);
         assert_eq!(tick(2.5, false), "2.5");
         let mut f = fig();
         f.series.clear();

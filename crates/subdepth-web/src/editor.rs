@@ -1,0 +1,246 @@
+//! The scheme editor: preset, parameters (a slider over the preset's range plus the exact
+//! text), and the two rules, one field per coefficient with a fixed widget id, so that editing
+//! a preset's rule keeps focus and moves nothing.
+
+use subdepth_core::exact::to_f64;
+use subdepth_core::expr::parse_value;
+use subdepth_core::presets::PRESETS;
+
+use crate::app::CalcApp;
+use crate::help::{Topic, symbol_label};
+use crate::widgets::{mark_error, message_slot, place};
+
+/// The slider range of a parameter: the preset's metadata, else −1..1.
+pub fn param_range(preset: Option<&str>, name: &str) -> (f64, f64) {
+    PRESETS
+        .iter()
+        .find(|p| Some(p.name) == preset)
+        .and_then(|p| p.params.iter().find(|q| q.name == name))
+        .and_then(|q| {
+            let lo = parse_value(q.range.0).ok()?;
+            let hi = parse_value(q.range.1).ok()?;
+            Some((to_f64(&lo), to_f64(&hi)))
+        })
+        .unwrap_or((-1.0, 1.0))
+}
+
+/// A short exact decimal for a slider value (4 significant decimals after the point).
+pub fn short_decimal(x: f64) -> String {
+    let s = format!("{x:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() || s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+impl CalcApp {
+    pub(crate) fn scheme_editor(&mut self, ui: &mut egui::Ui) {
+        let active = self.settings.active_preset();
+        let named = self.settings.preset.clone();
+        let shown = match (active, &named) {
+            (Some(p), _) => p.name.to_string(),
+            (None, Some(name)) => format!("{name} (edited)"),
+            (None, None) => "typed by hand".to_string(),
+        };
+        ui.horizontal(|ui| {
+            let label = ui.label("Preset:");
+            let r = egui::ComboBox::from_id_salt("preset")
+                .selected_text(shown)
+                .width(170.0)
+                .show_ui(ui, |ui| {
+                    for p in PRESETS {
+                        if ui
+                            .selectable_label(active.map(|a| a.name) == Some(p.name), p.name)
+                            .on_hover_text(p.title)
+                            .clicked()
+                        {
+                            self.settings.load_preset(p);
+                        }
+                    }
+                })
+                .response
+                .labelled_by(label.id);
+            place("preset", r.rect);
+            // Always there (disabled when untouched), so editing moves nothing.
+            let edited = active.is_none() && named.is_some();
+            let revert = ui
+                .add_enabled(edited, egui::Button::new("Revert"))
+                .on_hover_text("Load the preset's rules again");
+            if revert.clicked()
+                && let Some(p) = PRESETS.iter().find(|p| Some(p.name) == named.as_deref())
+            {
+                let params = self.settings.params.clone();
+                self.settings.load_preset(p);
+                self.settings.params = params;
+            }
+        });
+        // The preset's description stays while its rules are edited (same rows, same place).
+        let preset = PRESETS.iter().find(|p| Some(p.name) == named.as_deref());
+        let about = preset.map(|p| format!("{} — {}", p.title, p.source));
+        message_slot(ui, 2, about.as_deref().map(|t| (t, false)));
+        if let Some(p) = preset
+            && !p.paper_params.is_empty()
+        {
+            ui.horizontal_wrapped(|ui| {
+                ui.small("Paper's values:");
+                let mut seen: Vec<(&str, &str)> = Vec::new();
+                for (_, name, value) in p.paper_params {
+                    if seen.contains(&(name, value)) {
+                        continue;
+                    }
+                    seen.push((name, value));
+                    let tables: Vec<String> = p
+                        .paper_params
+                        .iter()
+                        .filter(|(_, n, v)| n == name && v == value)
+                        .map(|(t, _, _)| t.to_string())
+                        .collect();
+                    if ui
+                        .small_button(format!("{name} = {value} (Tables {})", tables.join(", ")))
+                        .clicked()
+                    {
+                        self.settings
+                            .params
+                            .insert(name.to_string(), value.to_string());
+                    }
+                }
+            });
+        }
+        self.params_ui(ui);
+        self.rules_ui(ui);
+    }
+
+    fn params_ui(&mut self, ui: &mut egui::Ui) {
+        let names: Vec<String> = self.settings.params.keys().cloned().collect();
+        for name in names {
+            let (lo, hi) = param_range(self.settings.preset.as_deref(), &name);
+            let err = self.errors.params.get(&name).cloned();
+            ui.horizontal(|ui| {
+                let label = symbol_label(ui, &name, &format!("{name} ="), Topic::Param);
+                ui.label("=");
+                let text = self.settings.params.get_mut(&name).expect("listed");
+                let field = ui
+                    .add(
+                        egui::TextEdit::singleline(text)
+                            .id(egui::Id::unique(("param", name.as_str())))
+                            .desired_width(90.0),
+                    )
+                    .labelled_by(label.id);
+                mark_error(ui, &field, err.is_some());
+                place(&format!("param-{name}"), field.rect);
+                let mut x = parse_value(text).map(|v| to_f64(&v)).unwrap_or(lo);
+                let slider = ui.add(
+                    egui::Slider::new(&mut x, lo..=hi)
+                        .show_value(false)
+                        .clamping(egui::SliderClamping::Never),
+                );
+                let slider_name = format!("{name} slider");
+                slider.widget_info(|| {
+                    egui::WidgetInfo::labeled(egui::Role::Slider, true, &slider_name)
+                });
+                place(&format!("slider-{name}"), slider.rect);
+                let slider = slider.on_hover_text(format!(
+                    "{name} from {} to {} (the preset's range); the text holds the exact value",
+                    short_decimal(lo),
+                    short_decimal(hi)
+                ));
+                if slider.changed() {
+                    *text = short_decimal(x.clamp(lo, hi));
+                }
+            });
+            message_slot(ui, 1, err.as_deref().map(|e| (e, true)));
+        }
+    }
+
+    fn rules_ui(&mut self, ui: &mut egui::Ui) {
+        for rule in 0..2 {
+            let name = if rule == 0 { "a0" } else { "a1" };
+            let what = if rule == 0 { "even rule" } else { "odd rule" };
+            ui.horizontal(|ui| {
+                symbol_label(ui, &format!("a_{rule}"), name, Topic::Rules);
+                ui.label(format!("({what})"));
+            });
+            let errors = if rule == 0 {
+                self.errors.a0.clone()
+            } else {
+                self.errors.a1.clone()
+            };
+            ui.horizontal_wrapped(|ui| {
+                let texts = if rule == 0 {
+                    &mut self.settings.a0
+                } else {
+                    &mut self.settings.a1
+                };
+                for (i, t) in texts.iter_mut().enumerate() {
+                    let bad = errors.get(i).is_some_and(|e| e.is_some());
+                    ui.scope(|ui| {
+                        ui.spacing_mut().item_spacing.x = 2.0;
+                        let label = ui.small(format!("{name}[{i}]"));
+                        let r = ui
+                            .add(
+                                egui::TextEdit::singleline(t)
+                                    .id(egui::Id::unique(("rule", rule, i)))
+                                    .desired_width(70.0),
+                            )
+                            .labelled_by(label.id);
+                        mark_error(ui, &r, bad);
+                        place(&format!("{name}[{i}]"), r.rect);
+                    });
+                }
+                let add = ui
+                    .small_button("+")
+                    .on_hover_text(format!("add an entry 0 at the end of {name}"));
+                let add_name = format!("Add an entry to {name}");
+                add.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, &add_name));
+                place(&format!("{name}-add"), add.rect);
+                if add.clicked() {
+                    texts.push("0".into());
+                }
+                let remove = ui
+                    .add_enabled(texts.len() > 1, egui::Button::new("−").small())
+                    .on_hover_text(format!("remove the last entry of {name}"));
+                let remove_name = format!("Remove the last entry of {name}");
+                remove.widget_info(|| {
+                    egui::WidgetInfo::labeled(egui::Role::Button, texts.len() > 1, &remove_name)
+                });
+                if remove.clicked() {
+                    texts.pop();
+                }
+            });
+            // The first bad entry's message, once, under its rule.
+            let first = errors.iter().flatten().next().cloned();
+            message_slot(ui, 1, first.as_deref().map(|e| (e, true)));
+        }
+        // The rules as a whole: eq. (1) lengths, eq. (2) sums; the pad button when unequal.
+        ui.horizontal(|ui| {
+            let pad = ui
+                .add_enabled(self.errors.unequal, egui::Button::new("Pad with zeros"))
+                .on_hover_text(
+                    "Extend the shorter rule with zeros at its end (what the core's pad does)",
+                );
+            place("pad", pad.rect);
+            if pad.clicked() {
+                let n = self.settings.a0.len().max(self.settings.a1.len());
+                self.settings.a0.resize(n, "0".into());
+                self.settings.a1.resize(n, "0".into());
+            }
+        });
+        let entry_errors = self
+            .errors
+            .a0
+            .iter()
+            .chain(&self.errors.a1)
+            .any(Option::is_some);
+        let verdict = match &self.errors.rules {
+            Some(e) => Some((e.as_str(), true)),
+            None if !entry_errors && self.errors.params.is_empty() => {
+                Some(("Eq. (2) holds: Σ a0 = Σ a1 = 1.", false))
+            }
+            None => None,
+        };
+        let r = message_slot(ui, 2, verdict);
+        place("rules-verdict", r.rect);
+    }
+}

@@ -1,0 +1,184 @@
+//! The constants and depth tables: headers in mathematical notation with a tooltip each (a
+//! click or tap pins it), cells from the core's reports, a horizontal scroll bar that is always
+//! visible when a table is wider than the pane, and the Copy buttons (CSV, LaTeX, JSON).
+
+use crate::app::CalcApp;
+use crate::export::{self, Table};
+use crate::help::{Topic, math, symbol_label};
+use crate::jobs::Phase;
+use crate::model::Kind;
+use crate::widgets::{message_slot, place};
+
+impl CalcApp {
+    /// Draws `table` in a striped grid inside a horizontal scroll area; records the places of
+    /// its viewport and last cell as `table-{id}-view` and `table-{id}-last`.
+    pub(crate) fn show_table(&mut self, ui: &mut egui::Ui, id: &str, table: &Table) {
+        let mut pin = None;
+        let out = egui::ScrollArea::horizontal()
+            .id_salt(format!("{id}-scroll"))
+            .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
+            .show(ui, |ui| {
+                let mut last = egui::Rect::NOTHING;
+                egui::Grid::new(id)
+                    .striped(true)
+                    .num_columns(table.columns.len())
+                    .spacing(egui::vec2(18.0, 6.0))
+                    .show(ui, |ui| {
+                        for c in &table.columns {
+                            let r = symbol_label(ui, &c.notation, &c.name, c.topic);
+                            if r.clicked() {
+                                pin = Some(c.topic);
+                            }
+                        }
+                        ui.end_row();
+                        for row in &table.rows {
+                            for cell in row {
+                                last = ui.label(cell).rect;
+                            }
+                            ui.end_row();
+                        }
+                    });
+                last
+            });
+        place(&format!("table-{id}-view"), out.inner_rect);
+        if out.inner.is_positive() {
+            place(&format!("table-{id}-last"), out.inner);
+        }
+        if out.content_size.x > out.inner_rect.width() + 1.0 {
+            ui.small("Scroll sideways for more columns →");
+        }
+        if let Some(t) = pin {
+            self.pinned = Some(t);
+        }
+    }
+
+    /// The caption: in notation, its plain text as the accessible name.
+    fn caption(ui: &mut egui::Ui, table: &Table, notation: &str) {
+        let color = ui.visuals().strong_text_color();
+        let job = math(notation, 15.0, color);
+        let r = ui.add(egui::Label::new(job).wrap());
+        let name = table.caption.clone();
+        r.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, &name));
+    }
+
+    /// Copy buttons in one row that never moves (the notice is a toast).
+    fn copy_row(&mut self, ui: &mut egui::Ui, id: &str, table: &Table, json: String) {
+        ui.horizontal_wrapped(|ui| {
+            let ctx = ui.ctx().clone();
+            let what = if id == "depth" { "depth " } else { "" };
+            let b = ui.button(format!("Copy {what}CSV"));
+            place(&format!("copy-{id}-csv"), b.rect);
+            if b.clicked() {
+                self.copy(&ctx, &format!("{what}CSV table"), export::to_csv(table));
+            }
+            let b = ui.button(format!("Copy {what}LaTeX"));
+            place(&format!("copy-{id}-latex"), b.rect);
+            if b.clicked() {
+                self.copy(&ctx, &format!("{what}LaTeX table"), export::to_latex(table));
+            }
+            let b = ui.button(format!("Copy {what}JSON"));
+            place(&format!("copy-{id}-json"), b.rect);
+            if b.clicked() {
+                self.copy(&ctx, &format!("{what}JSON report"), json);
+            }
+        });
+    }
+
+    /// Why a table is missing, said once: a field error is shown at its field only.
+    fn missing(&self, ui: &mut egui::Ui, what: &str, error: Option<&str>) {
+        let text = match error {
+            _ if self.errors.any() => format!("No {what}: see the field marked in red."),
+            Some(e) => format!("No {what}: {e}"),
+            None => format!("The {what} appears when the walk finishes."),
+        };
+        message_slot(ui, 2, Some((&text, error.is_some() && !self.errors.any())));
+    }
+
+    pub(crate) fn constants_ui(&mut self, ui: &mut egui::Ui) {
+        let report = match self.jobs.constants() {
+            Phase::Done(r, _) => r.clone(),
+            Phase::Failed(e) => {
+                let e = e.to_string();
+                return self.missing(ui, "constants table", Some(&e));
+            }
+            Phase::Cancelled => {
+                return self.missing(ui, "constants table", Some("cancelled"));
+            }
+            _ => return self.missing(ui, "constants table", None),
+        };
+        let kind = self.settings.kind;
+        let table = export::constants_table(&report, kind);
+        let notation = match kind {
+            Kind::Curve => format!(
+                "D_{{k_0}} (Lemma 1, eq. 15) of {}, {} mode",
+                export::scheme_name(&report.scheme),
+                report.mode.as_str()
+            ),
+            Kind::Surface => format!(
+                "F_{{k_0}}, G_{{k_0}} (Lemma 2, eqs. 21-22) of {}, {} mode",
+                export::scheme_name(&report.scheme),
+                report.mode.as_str()
+            ),
+        };
+        Self::caption(ui, &table, &notation);
+        self.show_table(ui, "constants", &table);
+        let fc = match kind {
+            Kind::Curve => report.first_contractive.curve,
+            Kind::Surface => report.first_contractive.surface,
+        };
+        ui.label(match fc {
+            Some(k) => format!(
+                "First contractive k0 ({} mode): {k} — the constant is below 1 from there.",
+                report.mode.as_str()
+            ),
+            None => format!(
+                "No k0 ≤ {} is contractive ({} mode): no depth bound from these constants.",
+                report.k0,
+                report.mode.as_str()
+            ),
+        });
+        self.copy_row(ui, "constants", &table, export::to_json(&report));
+    }
+
+    pub(crate) fn depth_ui(&mut self, ui: &mut egui::Ui) {
+        let report = match self.jobs.depth() {
+            Phase::Done(r, _) => r.clone(),
+            Phase::Failed(e) => {
+                let e = e.to_string();
+                return self.missing(ui, "depth table", Some(&e));
+            }
+            Phase::Cancelled => return self.missing(ui, "depth table", Some("cancelled")),
+            _ => return self.missing(ui, "depth table", None),
+        };
+        let table = export::depth_table(&report);
+        let (g, b) = (report.gamma.exact_string(), report.beta.exact_string());
+        Self::caption(
+            ui,
+            &table,
+            &format!(
+                "Subdivision depth of {}, {} mode",
+                export::scheme_name(&report.scheme),
+                report.mode.as_str()
+            ),
+        );
+        ui.horizontal_wrapped(|ui| {
+            if symbol_label(ui, "γ", "γ", Topic::Gamma).clicked() {
+                self.pinned = Some(Topic::Gamma);
+            }
+            ui.label(format!("= {g},"));
+            if symbol_label(ui, "β", "β", Topic::Beta).clicked() {
+                self.pinned = Some(Topic::Beta);
+            }
+            ui.label(format!("= {b};"));
+            let cells = if report.mode.as_str() == "paper" {
+                "a cell reads k × k0 = steps (Theorem 3: k blocks of k0 steps)"
+            } else {
+                "a cell is the number of refinement steps (valid bound)"
+            };
+            ui.label(format!("{cells}; — : no depth (constant ≥ 1)."));
+        });
+        self.show_table(ui, "depth", &table);
+        let json = serde_json::to_string_pretty(&report).unwrap_or_default();
+        self.copy_row(ui, "depth", &table, json);
+    }
+}
