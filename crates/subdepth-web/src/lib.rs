@@ -10,6 +10,7 @@ pub mod api;
 pub mod app;
 pub mod compute;
 pub mod editor;
+pub mod engine;
 pub mod export;
 pub mod help;
 pub mod jobs;
@@ -24,6 +25,7 @@ pub mod validate;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 pub mod widgets;
+pub mod worker;
 
 /// The full URL for a fragment `#…`: the page's own address on the web, the fragment natively.
 pub fn platform_url(fragment: &str) -> String {
