@@ -16,6 +16,9 @@ cargo fmt --all -- --check
 step "cargo clippy (native, all targets, -D warnings)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
+step "pdflatex with booktabs (the LaTeX export test compiles the tables)"
+scripts/setup-tex.sh
+
 step "cargo test (workspace: unit, integration, property and doc tests)"
 LOG="$(mktemp)"
 trap 'rm -f "$LOG"' EXIT

@@ -162,10 +162,10 @@ impl CalcApp {
     fn status_word<T>(p: &Phase<'_, T>) -> &'static str {
         match p {
             Phase::Idle => "idle",
-            Phase::Running(_) => "running",
+            Phase::Running(..) => "running",
             Phase::Done(..) => "done",
             Phase::Failed(_) => "error",
-            Phase::Cancelled => "cancelled",
+            Phase::Cancelled(_) => "cancelled",
         }
     }
 
@@ -177,7 +177,7 @@ impl CalcApp {
         let (cs, ds) = (Self::status_word(&c), Self::status_word(&d));
         let fragment = self.fragment();
         let progress = match (&c, &d) {
-            (Phase::Running(p), _) | (_, Phase::Running(p)) => Some(*p),
+            (Phase::Running(p, _), _) | (_, Phase::Running(p, _)) => Some(*p),
             _ => None,
         };
         let key = (fragment.clone(), cs, ds);
@@ -460,8 +460,8 @@ impl CalcApp {
         );
         let ui = &mut child;
         let running = match (self.jobs.constants(), self.jobs.depth()) {
-            (Phase::Running(p), _) => Some(("constants", p)),
-            (_, Phase::Running(p)) => Some(("depth table", p)),
+            (Phase::Running(p, _), _) => Some(("constants", p)),
+            (_, Phase::Running(p, _)) => Some(("depth table", p)),
             _ => None,
         };
         let mode = self.settings.mode.as_str();
@@ -492,8 +492,8 @@ impl CalcApp {
             place("progress", bar.rect);
             return;
         }
-        let cancelled = matches!(self.jobs.constants(), Phase::Cancelled)
-            || matches!(self.jobs.depth(), Phase::Cancelled);
+        let cancelled = matches!(self.jobs.constants(), Phase::Cancelled(_))
+            || matches!(self.jobs.depth(), Phase::Cancelled(_));
         if cancelled {
             let again = ui.button("Compute again");
             place("compute-again", again.rect);

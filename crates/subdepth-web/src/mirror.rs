@@ -45,12 +45,12 @@ fn table_html(id: &str, t: &Table) -> String {
 fn phase_text<T>(what: &str, p: &Phase<'_, T>) -> Option<String> {
     match p {
         Phase::Idle => Some(format!("No {what} yet.")),
-        Phase::Running(pr) => Some(format!(
+        Phase::Running(pr, _) => Some(format!(
             "Computing the {what}: {:.0} %.",
             pr.fraction * 100.0
         )),
         Phase::Failed(e) => Some(format!("No {what}: {e}")),
-        Phase::Cancelled => Some(format!("The {what} was cancelled.")),
+        Phase::Cancelled(_) => Some(format!("The {what} was cancelled.")),
         Phase::Done(..) => None,
     }
 }
@@ -80,13 +80,14 @@ pub fn html(app: &CalcApp) -> String {
         out.push_str(&format!("<p>{}</p>", escape(n)));
     }
     out.push_str("</div>");
-    if let Phase::Done(r, _) = c {
+    // The rows shown: the final tables, or the rows finished so far.
+    if let Some(r) = c.rows() {
         out.push_str(&table_html(
             "constants",
             &export::constants_table(r, app.settings.kind),
         ));
     }
-    if let Phase::Done(r, _) = d {
+    if let Some(r) = d.rows() {
         out.push_str(&table_html("depth", &export::depth_table(r)));
     }
     out

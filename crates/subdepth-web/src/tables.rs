@@ -94,18 +94,36 @@ impl CalcApp {
         message_slot(ui, 2, Some((&text, error.is_some() && !self.errors.any())));
     }
 
+    /// A note over rows that are not the final table: still streaming in, or cancelled.
+    fn partial_note<T>(ui: &mut egui::Ui, phase: &Phase<'_, T>, rows: usize, k: usize) {
+        let note = match phase {
+            Phase::Running(..) => Some(format!(
+                "Rows k0 = 1..{rows} so far; rows up to K = {k} are being computed."
+            )),
+            Phase::Cancelled(_) => Some(format!(
+                "Cancelled: only rows k0 = 1..{rows} of K = {k} were computed."
+            )),
+            _ => None,
+        };
+        if let Some(n) = note {
+            message_slot(ui, 1, Some((&n, false)));
+        }
+    }
+
     pub(crate) fn constants_ui(&mut self, ui: &mut egui::Ui) {
-        let report = match self.jobs.constants() {
-            Phase::Done(r, _) => r.clone(),
-            Phase::Failed(e) => {
+        let phase = self.jobs.constants();
+        let report = match (phase.rows(), &phase) {
+            (Some(r), _) => r.clone(),
+            (None, Phase::Failed(e)) => {
                 let e = e.to_string();
                 return self.missing(ui, "constants table", Some(&e));
             }
-            Phase::Cancelled => {
+            (None, Phase::Cancelled(_)) => {
                 return self.missing(ui, "constants table", Some("cancelled"));
             }
             _ => return self.missing(ui, "constants table", None),
         };
+        Self::partial_note(ui, &self.jobs.constants(), report.k0, self.settings.k0);
         let kind = self.settings.kind;
         let table = export::constants_table(&report, kind);
         let notation = match kind {
@@ -141,15 +159,19 @@ impl CalcApp {
     }
 
     pub(crate) fn depth_ui(&mut self, ui: &mut egui::Ui) {
-        let report = match self.jobs.depth() {
-            Phase::Done(r, _) => r.clone(),
-            Phase::Failed(e) => {
+        let phase = self.jobs.depth();
+        let report = match (phase.rows(), &phase) {
+            (Some(r), _) => r.clone(),
+            (None, Phase::Failed(e)) => {
                 let e = e.to_string();
                 return self.missing(ui, "depth table", Some(&e));
             }
-            Phase::Cancelled => return self.missing(ui, "depth table", Some("cancelled")),
+            (None, Phase::Cancelled(_)) => {
+                return self.missing(ui, "depth table", Some("cancelled"));
+            }
             _ => return self.missing(ui, "depth table", None),
         };
+        Self::partial_note(ui, &self.jobs.depth(), report.rows.len(), self.settings.k0);
         let table = export::depth_table(&report);
         let (g, b) = (report.gamma.exact_string(), report.beta.exact_string());
         Self::caption(

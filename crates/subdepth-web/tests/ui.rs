@@ -351,10 +351,28 @@ fn large_k_runs_in_slices_with_progress_and_cancels() {
             .is_some(),
         "progress with a percentage"
     );
+    // The first rows stream in before the walk ends (the engine walks to k0 = 12 first).
+    for _ in 0..2000 {
+        if has_containing(&h, "so far; rows up to K = 20") {
+            break;
+        }
+        h.step();
+    }
+    assert!(
+        has_containing(&h, "Rows k0 = 1..12 so far")
+            || has_containing(&h, "Rows k0 = 1..16 so far"),
+        "streamed rows"
+    );
+    assert!(
+        has_label(&h, "D_k0 exact (sound)"),
+        "the partial table is drawn"
+    );
+    assert!(h.state().report().is_none(), "still running");
     h.get_by_label("Cancel").click();
     h.step();
     h.step();
     assert!(has_label(&h, "Cancelled: the tables below are incomplete."));
+    assert!(has_containing(&h, "of K = 20 were computed."), "rows kept");
     assert!(h.state().report().is_none());
     h.get_by_label("Compute again").click();
     h.step();
