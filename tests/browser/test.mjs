@@ -2,6 +2,7 @@
 // Usage: node tests/browser/test.mjs http://127.0.0.1:PORT/   (scripts/test-browser.sh runs it)
 // Prints one line per check and `N passed, N failed` last; exits 1 on any failure.
 import { chromium } from "playwright-core";
+import { execFileSync } from "node:child_process";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
@@ -99,6 +100,78 @@ async function pixelStats(page, png) {
     const most = Math.max(...counts.values());
     return { colors: counts.size, other: 1 - most / (d.length / 4) };
   }, png.toString("base64"));
+}
+
+// The page's own record of where its widgets are (egui points = CSS pixels here).
+async function widgets(page) {
+  return page.evaluate(() => JSON.parse(window.subdepth.state()).widgets || {});
+}
+async function widget(page, name) {
+  for (let i = 0; i < 50; i++) {
+    const w = (await widgets(page))[name];
+    if (w) return { x: w[0], y: w[1], w: w[2], h: w[3], cx: w[0] + w[2] / 2, cy: w[1] + w[3] / 2 };
+    await page.waitForTimeout(100);
+  }
+  throw new Error(`widget ${name} not on the page`);
+}
+async function state(page) {
+  return page.evaluate(() => JSON.parse(window.subdepth.state()));
+}
+async function until(page, pred, ms = 20000) {
+  const t0 = Date.now();
+  let s;
+  while (Date.now() - t0 < ms) {
+    s = await state(page);
+    if (pred(s)) return s;
+    await page.waitForTimeout(100);
+  }
+  return s;
+}
+// Share of reddish pixels (the error colour) in a screenshot clip.
+async function redShare(page, clip) {
+  const png = await page.screenshot({ clip });
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = "data:image/png;base64," + b64;
+    await img.decode();
+    const c = document.createElement("canvas");
+    c.width = img.width;
+    c.height = img.height;
+    const g = c.getContext("2d");
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    let red = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] > 170 && d[i + 1] < 120 && d[i + 2] < 110) red++;
+    return red / (d.length / 4);
+  }, png.toString("base64"));
+}
+function parseCsv(text) {
+  return text.trim().split("\n").map((line) => {
+    const out = [];
+    let cell = "", q = false;
+    for (let i = 0; i < line.length; i++) {
+      const c = line[i];
+      if (c === '"' && q && line[i + 1] === '"') { cell += '"'; i++; }
+      else if (c === '"') q = !q;
+      else if (c === "," && !q) { out.push(cell); cell = ""; }
+      else cell += c;
+    }
+    out.push(cell);
+    return out;
+  });
+}
+function pdflatex(tex) {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), "subdepth-tex-"));
+  const doc = "\\documentclass{article}\n\\usepackage[utf8]{inputenc}\n\\usepackage{booktabs}\n\\begin{document}\n" + tex + "\\end{document}\n";
+  fs.writeFileSync(path.join(dir, "t.tex"), doc);
+  try {
+    execFileSync("pdflatex", ["-interaction=nonstopmode", "-halt-on-error", "t.tex"], { cwd: dir, stdio: "pipe" });
+    return { ok: fs.existsSync(path.join(dir, "t.pdf")) };
+  } catch (e) {
+    return { ok: false, log: String(e.stdout || e).slice(-600) };
+  } finally {
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
 }
 
 const page = await context.newPage();
@@ -252,6 +325,218 @@ await attempt("large K computes in slices of at most 16 ms per frame", async () 
     JSON.stringify(r),
   );
   await p4.close();
+});
+
+
+await attempt("a 20 px slider drag changes w by less than the slider's range", async () => {
+  const p = await context.newPage();
+  watch(p, "slider");
+  await p.setViewportSize({ width: 1400, height: 1000 });
+  await openReady(p, base + "#scheme=dlg4&p.w=3/40&theme=light");
+  await shownState(p);
+  const sl = await widget(p, "slider-w");
+  const w0 = 3 / 40;
+  const startX = sl.x + sl.w * (w0 / 0.1545);
+  await p.mouse.move(startX, sl.cy);
+  await p.mouse.down();
+  for (let i = 1; i <= 10; i++) await p.mouse.move(startX + 2 * i, sl.cy);
+  const held = await state(p);
+  await p.waitForTimeout(600); // held still: nothing may run away
+  const still = await state(p);
+  await p.mouse.up();
+  const w = Number(eval(String(still.request.scheme.params.w)));
+  const dw = Math.abs(w - w0);
+  check(
+    "a 20 px slider drag changes w by less than the slider's range",
+    dw > 0 && dw < 0.1545 && w >= 0 && w <= 0.1545 && held.request.scheme.params.w === still.request.scheme.params.w,
+    JSON.stringify({ w0, w: still.request.scheme.params.w, held: held.request.scheme.params.w, slider: sl }),
+  );
+  await p.close();
+});
+
+await attempt("typing + 1 into a preset's a1[1] lands every character and keeps focus", async () => {
+  const p = await context.newPage();
+  watch(p, "typing");
+  await p.setViewportSize({ width: 1400, height: 1000 });
+  await openReady(p, base + "#scheme=dlg4&p.w=3/40");
+  await shownState(p);
+  const before = await widgets(p);
+  const f = await widget(p, "a1[1]");
+  await p.mouse.click(f.x + f.w - 3, f.cy);
+  await p.keyboard.press("End");
+  await p.keyboard.type(" + 1", { delay: 120 });
+  await p.waitForTimeout(300);
+  // Still focused: one more key lands in the same field.
+  await p.keyboard.type("0", { delay: 120 });
+  const s = await until(p, (s) => s.request?.scheme?.a1?.[1] === "1/2 + w + 10", 5000);
+  const after = await widgets(p);
+  const moved = ["a0[0]", "a0[1]", "a1[0]", "a1[1]", "beta", "eps", "tab-constants"].filter(
+    (k) => before[k] && after[k] && (Math.abs(before[k][0] - after[k][0]) > 0.5 || Math.abs(before[k][1] - after[k][1]) > 0.5),
+  );
+  check(
+    "typing + 1 into a preset's a1[1] lands every character and keeps focus",
+    s.request?.scheme?.a1?.[1] === "1/2 + w + 10" && s.request.scheme.a0?.[1] === "1" && moved.length === 0,
+    JSON.stringify({ a0: s.request?.scheme?.a0, a1: s.request?.scheme?.a1, moved }),
+  );
+  await p.close();
+});
+
+await attempt("clicking Copy CSV moves no widget; the CSV parses with numeric columns", async () => {
+  const p = await context.newPage();
+  watch(p, "copy");
+  await p.setViewportSize({ width: 1400, height: 1000 });
+  await openReady(p, base + "#scheme=dlm3&mode=paper&K=6");
+  await shownState(p);
+  await p.waitForTimeout(200);
+  const before = await widgets(p);
+  const b = await widget(p, "copy-constants-csv");
+  await p.mouse.click(b.cx, b.cy);
+  const s = await until(p, (s) => (s.notice || "").includes("Copied the CSV"), 5000);
+  await p.waitForTimeout(200);
+  const after = await widgets(p);
+  const moved = Object.keys(before).filter(
+    (k) => after[k] && (Math.abs(before[k][0] - after[k][0]) > 0.5 || Math.abs(before[k][1] - after[k][1]) > 0.5),
+  );
+  check("clicking Copy CSV moves no widget", moved.length === 0 && Object.keys(before).length > 10, JSON.stringify({ moved, notice: s.notice }));
+  const rows = parseCsv(s.copied || "");
+  const numeric = rows.slice(1).every((r) => Number.isInteger(Number(r[0])) && Number.isFinite(Number(r[2])));
+  check(
+    "the CSV parses with numeric columns",
+    rows[0].join(",") === "k0,D_exact,D" && rows.length === 7 && numeric && rows[4][1] === "1079/2048" && Math.abs(Number(rows[4][2]) - 1079 / 2048) < 1e-12,
+    JSON.stringify(rows).slice(0, 300),
+  );
+  // The depth table's CSV: k and steps in separate integer columns.
+  const tab = await widget(p, "tab-depth");
+  await p.mouse.click(tab.cx, tab.cy);
+  const d = await widget(p, "copy-depth-csv");
+  await p.mouse.click(d.cx, d.cy);
+  const s2 = await until(p, (s) => (s.copied || "").startsWith("k0,constant_exact"), 5000);
+  const drows = parseCsv(s2.copied || "");
+  const ints = drows.slice(1).every((r) => r.slice(3).every((c) => c === "" || Number.isInteger(Number(c))));
+  check("the depth CSV has k and steps as integer columns", drows[0][3].startsWith("k (eps=") && drows[0][4].startsWith("steps (eps=") && ints, JSON.stringify(drows).slice(0, 300));
+  // LaTeX: both tables compile with pdflatex.
+  const l = await widget(p, "copy-depth-latex");
+  await p.mouse.click(l.cx, l.cy);
+  const s3 = await until(p, (s) => (s.copied || "").includes("\\toprule"), 5000);
+  const t1 = await widget(p, "tab-constants");
+  await p.mouse.click(t1.cx, t1.cy);
+  const l2 = await widget(p, "copy-constants-latex");
+  await p.mouse.click(l2.cx, l2.cy);
+  const s4 = await until(p, (s) => (s.copied || "").includes("D_{k_0}"), 5000);
+  const r = pdflatex(s3.copied + s4.copied);
+  check("the LaTeX exports compile with pdflatex", r.ok, r.log || "");
+  await p.close();
+});
+
+await attempt("β = abc shows the error at the β field", async () => {
+  const p = await context.newPage();
+  watch(p, "beta");
+  await p.setViewportSize({ width: 1400, height: 1000 });
+  await openReady(p, base + "#theme=light");
+  await shownState(p);
+  const f = await widget(p, "beta");
+  await p.mouse.click(f.cx, f.cy);
+  await p.keyboard.press("Control+A");
+  await p.keyboard.type("abc", { delay: 80 });
+  const s = await until(p, (s) => !!s.field_errors?.beta, 5000);
+  await p.waitForTimeout(300);
+  const e = await widget(p, "beta-error");
+  const f2 = await widget(p, "beta");
+  const red = await redShare(p, { x: e.x, y: e.y, width: Math.min(e.w, 300), height: e.h });
+  const outline = await redShare(p, { x: f2.x - 4, y: f2.y - 4, width: f2.w + 8, height: f2.h + 8 });
+  check(
+    "β = abc shows the error at the β field",
+    (s.field_errors.beta || "").includes("beta 'abc'") && e.y >= f2.y + f2.h - 1 && e.y - (f2.y + f2.h) < 40 && red > 0.01 && outline > 0.02,
+    JSON.stringify({ err: s.field_errors, e, f2, red, outline }),
+  );
+  await p.screenshot({ path: path.join(artifacts, "beta-error.png") });
+  await p.close();
+});
+
+await attempt("desktop layout: two panes (screenshot)", async () => {
+  const p = await context.newPage();
+  watch(p, "desktop");
+  await p.setViewportSize({ width: 1400, height: 1000 });
+  await openReady(p, base + "#scheme=dlg4&p.w=3/40&mode=sound&K=8&theme=light");
+  await shownState(p);
+  await p.waitForTimeout(400);
+  await p.screenshot({ path: path.join(artifacts, "desktop-1400x1000.png") });
+  const a = await widget(p, "a0[0]");
+  const t = await widget(p, "tab-constants");
+  check("desktop layout: two panes (screenshot)", t.x > a.x + a.w && t.y < 200, JSON.stringify({ a, t }));
+  for (const name of ["depth", "plot", "subdivision"]) {
+    const tb = await widget(p, "tab-" + name);
+    await p.mouse.click(tb.cx, tb.cy);
+    await p.waitForTimeout(500);
+    await p.screenshot({ path: path.join(artifacts, `desktop-${name}.png`) });
+  }
+  await p.close();
+});
+
+await attempt("at 390 px every table is fully reachable by scrolling", async () => {
+  const p = await context.newPage();
+  watch(p, "phone-390");
+  await p.setViewportSize({ width: 390, height: 844 });
+  await openReady(p, base + "#scheme=dlg4&p.w=3/40&theme=light");
+  await shownState(p);
+  await p.waitForTimeout(300);
+  await p.screenshot({ path: path.join(artifacts, "phone-390x844.png") });
+  const results = {};
+  for (const name of ["constants", "depth"]) {
+    // Scroll the page down to the tabs and open the table's tab, by wheel and click.
+    for (let i = 0; i < 40; i++) {
+      const w = (await widgets(p))["tab-" + name];
+      if (w && w[1] > 60 && w[1] + w[3] < 800) break;
+      await p.mouse.move(195, 600);
+      await p.mouse.wheel(0, w && w[1] < 60 ? -120 : 120);
+      await p.waitForTimeout(60);
+    }
+    const tb = await widget(p, "tab-" + name);
+    await p.mouse.click(tb.cx, tb.cy);
+    await p.waitForTimeout(200);
+    // Down until the table's last row is on screen, then sideways over the table.
+    let last;
+    for (let i = 0; i < 60; i++) {
+      last = await widget(p, `table-${name}-last`);
+      if (last.y + last.h < 830) break;
+      await p.mouse.move(195, 400);
+      await p.mouse.wheel(0, 120);
+      await p.waitForTimeout(60);
+    }
+    for (let i = 0; i < 60; i++) {
+      last = await widget(p, `table-${name}-last`);
+      if (last.x + last.w <= 390) break;
+      const view = await widget(p, `table-${name}-view`);
+      await p.mouse.move(view.cx, Math.min(view.cy, 800));
+      await p.mouse.wheel(120, 0);
+      await p.waitForTimeout(60);
+    }
+    last = await widget(p, `table-${name}-last`);
+    results[name] = last;
+    await p.screenshot({ path: path.join(artifacts, `phone-${name}-scrolled.png`) });
+  }
+  const inside = (r) => r.x >= 0 && r.y >= 0 && r.x + r.w <= 390 && r.y + r.h <= 844;
+  check("at 390 px every table is fully reachable by scrolling", inside(results.constants) && inside(results.depth), JSON.stringify(results));
+  await p.close();
+});
+
+await attempt("the DOM mirror holds the D_k0 table of the shown scheme", async () => {
+  const p = await context.newPage();
+  watch(p, "mirror");
+  await openReady(p, base + "#scheme=dlm3&mode=paper&K=6");
+  const s = await shownState(p);
+  await p.waitForTimeout(300);
+  const cells = await p.evaluate(() =>
+    [...document.querySelectorAll("#mirror-constants tbody tr")].map((tr) => tr.children[1]?.textContent),
+  );
+  const caption = await p.evaluate(() => document.querySelector("#mirror-constants caption")?.textContent || "");
+  const want = (s.constants?.curve || []).map((c) => c.D.exact);
+  check(
+    "the DOM mirror holds the D_k0 table of the shown scheme",
+    want.length === 6 && JSON.stringify(cells) === JSON.stringify(want) && caption.includes("dlm3") && caption.includes("paper"),
+    JSON.stringify({ cells, want, caption }),
+  );
+  await p.close();
 });
 
 check("no console errors", consoleErrors.length === 0, consoleErrors.join(" | "));

@@ -62,6 +62,8 @@ pub struct ShownState {
     pub tab: String,
     /// The last notice (toast) shown, e.g. "Copied the CSV table to the clipboard.".
     pub notice: Option<String>,
+    /// The last text the page copied to the clipboard (CSV, LaTeX, JSON, permalink).
+    pub copied: Option<String>,
     /// The errors shown at input fields, by field (`a1[1]`, `w`, `beta`, `eps`, `K`, `rules`).
     pub field_errors: BTreeMap<String, String>,
     /// Where widgets are on the screen, by stable name: `[x, y, width, height]` in CSS
@@ -109,6 +111,11 @@ pub fn publish_permalink(permalink: &str) {
             s.permalink = permalink.to_string();
         }
     });
+}
+
+/// Forgets the recorded widget places (at the start of a frame: only what is drawn is listed).
+pub fn clear_places() {
+    PLACES.with(|p| p.borrow_mut().clear());
 }
 
 /// Records a widget's screen rectangle under a stable name (see [`ShownState::widgets`]).

@@ -224,6 +224,7 @@ impl CalcApp {
             eta_ms: progress.and_then(|p| p.eta).map(|d| d.as_secs_f64() * 1e3),
             tab: self.settings.tab.as_str().into(),
             notice: self.toast.as_ref().map(|t| t.0.clone()),
+            copied: self.last_copy.clone(),
             field_errors,
             request: self.jobs.constants_request().cloned(),
             constants: self.report().cloned(),
@@ -315,6 +316,7 @@ impl CalcApp {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.apply_style(&ctx);
+        crate::api::clear_places();
         if self.tick() {
             ctx.request_repaint();
         }

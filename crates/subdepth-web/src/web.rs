@@ -108,6 +108,8 @@ struct WebApp {
     app: CalcApp,
     /// The fragment last written to (or read from) the address bar.
     written: String,
+    /// The DOM mirror last written (`#subdepth-mirror`), and whether it was shown.
+    mirror: (String, bool),
 }
 
 impl WebApp {
@@ -116,6 +118,7 @@ impl WebApp {
         WebApp {
             app,
             written: hash.trim_start_matches('#').to_string(),
+            mirror: (String::new(), false),
         }
     }
 }
@@ -138,6 +141,44 @@ impl eframe::App for WebApp {
                 history.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{fragment}")));
             self.written = fragment;
         }
+        let mirror = (crate::mirror::html(&self.app), self.app.text_view);
+        if mirror != self.mirror {
+            write_mirror(&mirror.0, mirror.1);
+            self.mirror = mirror;
+        }
         FRAMES.with(|f| f.set(f.get().saturating_add(1)));
     }
+}
+
+/// Writes the results as HTML into `#subdepth-mirror` (created if the page has none): visually
+/// hidden for screen readers and copying, or shown over the canvas in the text view.
+fn write_mirror(html: &str, shown: bool) {
+    let Some(doc) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    let el = match doc.get_element_by_id("subdepth-mirror") {
+        Some(e) => e,
+        None => {
+            let Ok(e) = doc.create_element("section") else {
+                return;
+            };
+            e.set_id("subdepth-mirror");
+            let _ = e.set_attribute("aria-live", "polite");
+            let _ = e.set_attribute("aria-label", "subdepth results as text");
+            if let Some(body) = doc.body() {
+                let _ = body.append_child(&e);
+            }
+            e
+        }
+    };
+    let style = if shown {
+        "position:absolute;right:0;top:48px;bottom:0;width:min(640px,100%);overflow:auto;\
+         background:#fff;color:#111;font:14px system-ui,sans-serif;padding:12px;\
+         box-sizing:border-box;border-left:1px solid #888;z-index:2"
+    } else {
+        "position:absolute;width:1px;height:1px;overflow:hidden;clip:rect(0 0 0 0);\
+         clip-path:inset(50%);white-space:nowrap"
+    };
+    let _ = el.set_attribute("style", style);
+    el.set_inner_html(html);
 }
