@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The browser test: builds the page, serves it on a free port, drives Debian's Chromium
-# headless with playwright-core (tests/browser/test.mjs), stops the server. Also runs clippy for
+# headless with playwright-core (tests/browser/test.mjs: the UI; tests/browser/worker.mjs: the Web
+# Workers, streaming rows, cancelling), stops the server. Also runs clippy for
 # wasm32 (the web-only code is not seen by the native clippy).
 # Prints `N passed, N failed` last; exits non-zero on any failure.
 set -euo pipefail
@@ -26,4 +27,27 @@ if [ -z "$PORT" ]; then
   echo "0 passed, 1 failed"
   exit 1
 fi
-node tests/browser/test.mjs "http://127.0.0.1:$PORT/"
+# Every browser test prints `N passed, N failed` last; the sum is this script's last line.
+total_passed=0
+total_failed=0
+status=0
+for t in tests/browser/test.mjs tests/browser/worker.mjs; do
+  echo "test-browser: $t"
+  OUT="$(mktemp)"
+  node "$t" "http://127.0.0.1:$PORT/" 2>&1 | tee "$OUT" || status=1
+  line="$(grep -E '^[0-9]+ passed, [0-9]+ failed' "$OUT" | tail -n 1)"
+  rm -f "$OUT"
+  if [ -z "$line" ]; then
+    echo "test-browser: $t did not finish"
+    total_failed=$((total_failed + 1))
+    status=1
+    continue
+  fi
+  p="${line%% passed*}"
+  f="${line#*passed, }"
+  f="${f%% failed*}"
+  total_passed=$((total_passed + p))
+  total_failed=$((total_failed + f))
+done
+echo "${total_passed} passed, ${total_failed} failed"
+[ "$status" -eq 0 ] && [ "$total_failed" -eq 0 ]

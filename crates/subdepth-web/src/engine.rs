@@ -4,9 +4,10 @@
 //!
 //! - In the browser (wasm32) each kind of job runs in a dedicated **Web Worker** that loads the
 //!   same wasm (`web/worker.js`, [`crate::worker`]); the main thread never computes, so a frame is
-//!   never delayed by a walk however large `K` is. There is one worker per *lane* (constants; sound
-//!   depth table; paper depth table; refinement and verification), so on a machine with several
-//!   cores the tables shown are computed side by side. No `SharedArrayBuffer` is needed.
+//!   never delayed by a walk however large `K` is. There are up to three workers, one fewer than
+//!   the cores (see [`JobKind::lane`]): on a machine with four cores the constants, the sound and
+//!   the paper depth table are computed side by side; on two cores one worker computes them one
+//!   after another and the other core draws. No `SharedArrayBuffer` is needed.
 //! - Natively (kittest tests), and in a browser that cannot start a worker, the same
 //!   [`crate::worker::Scheduler`] runs on the calling thread, [`FRAME_BUDGET`] per [`Engine::poll`],
 //!   as the page did before the worker.
@@ -45,6 +46,40 @@ use crate::worker::{Scheduler, Update, WireState};
 /// Time spent computing per frame when the engine computes on the calling thread (natively,
 /// or without a worker); the rest of a 16 ms frame is for drawing.
 pub const FRAME_BUDGET: Duration = Duration::from_millis(6);
+
+/// How often a page waiting for a worker repaints to show the percentage and ETA (new rows and
+/// results repaint at once).
+pub const PROGRESS_REPAINT: Duration = Duration::from_millis(250);
+
+thread_local! {
+    static REPAINT: std::cell::RefCell<Option<egui::Context>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Lets the workers' messages wake `ctx` (the web page registers its context once): then
+/// [`Engine::poll`] no longer asks for a repaint every frame while a worker computes.
+pub fn set_repaint_context(ctx: &egui::Context) {
+    REPAINT.with(|r| *r.borrow_mut() = Some(ctx.clone()));
+}
+
+/// Whether a worker's message changes more than the percentage: rows, a result, an end.
+#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+fn wakes(message: &str) -> bool {
+    ["\"partial\":{", "\"done\"", "\"failed\"", "\"cancelled\""]
+        .iter()
+        .any(|k| message.contains(k))
+}
+
+/// Requests a repaint of the registered context, if any (a worker's message arrived).
+#[cfg(target_arch = "wasm32")]
+fn wake(message: &str) {
+    if wakes(message) {
+        REPAINT.with(|r| {
+            if let Some(ctx) = r.borrow().as_ref() {
+                ctx.request_repaint();
+            }
+        });
+    }
+}
 
 /// What [`Engine::poll`] cost the calling thread (the page's main thread): with workers only
 /// reading their messages, without them also the computing slices. `window.subdepth.engineStats()`
@@ -100,7 +135,7 @@ pub enum JobKind {
 }
 
 impl JobKind {
-    /// Every kind, in priority order (when jobs share a thread, earlier kinds run first).
+    /// Every kind, in the order of [`JobKind::index`].
     pub const ALL: [JobKind; 5] = [
         JobKind::Refine,
         JobKind::Verify,
@@ -120,15 +155,31 @@ impl JobKind {
         }
     }
 
-    /// The worker that runs this kind in the browser: constants, sound depth and paper depth
-    /// have one each; refinement and verification share the fourth.
-    pub fn lane(self) -> usize {
-        match self {
-            JobKind::Constants => 0,
+    /// The worker that runs this kind in the browser when there are `lanes` workers: with three,
+    /// constants, sound depth and paper depth have one each (refinement and verification share
+    /// the constants' worker); with fewer they share round the circle. Jobs sharing a worker run
+    /// one after another, refinement and verification first, the rest in submission order.
+    ///
+    /// ```
+    /// use subdepth_web::engine::JobKind;
+    /// use subdepth_core::Mode;
+    /// assert_eq!(JobKind::Depth(Mode::Paper).lane(3), 2);
+    /// assert_eq!(JobKind::Depth(Mode::Paper).lane(2), 0);
+    /// assert!(JobKind::ALL.iter().all(|k| k.lane(1) == 0));
+    /// ```
+    pub fn lane(self, lanes: usize) -> usize {
+        let i = match self {
+            JobKind::Constants | JobKind::Refine | JobKind::Verify => 0,
             JobKind::Depth(Mode::Sound) => 1,
             JobKind::Depth(Mode::Paper) => 2,
-            JobKind::Refine | JobKind::Verify => 3,
-        }
+        };
+        i % lanes.max(1)
+    }
+
+    /// Whether this kind is interactive and short (refinement, verification): it runs before
+    /// the walks that share its thread.
+    pub fn is_quick(self) -> bool {
+        matches!(self, JobKind::Refine | JobKind::Verify)
     }
 }
 
@@ -365,7 +416,7 @@ impl Engine {
             budget: FRAME_BUDGET,
             use_workers: cfg!(target_arch = "wasm32"),
             #[cfg(target_arch = "wasm32")]
-            lanes: (0..4).map(|_| None).collect(),
+            lanes: (0..lanes::count()).map(|_| None).collect(),
         }
     }
 
@@ -448,7 +499,7 @@ impl Engine {
             self.local.cancel(kind);
         } else {
             #[cfg(target_arch = "wasm32")]
-            if let Some(Some(lane)) = self.lanes.get(kind.lane()) {
+            if let Some(Some(lane)) = self.lanes.get(kind.lane(self.lanes.len())) {
                 lane.send(&crate::worker::Command::Cancel { kind });
             }
         }
@@ -461,7 +512,22 @@ impl Engine {
         let t0 = Instant::now();
         let changed = self.poll_inner();
         POLL_STATS.with(|s| s.borrow_mut().record(t0.elapsed(), self.busy()));
-        changed || self.busy()
+        if changed || self.local.busy() {
+            return true;
+        }
+        if !self.busy() {
+            return false;
+        }
+        // Jobs in workers: with a repaint context the workers' messages wake the UI (at once
+        // for new rows or an end, every PROGRESS_REPAINT for the percentage), so the page does
+        // not draw continuously while a walk runs; without one, repaint every frame.
+        REPAINT.with(|r| match r.borrow().as_ref() {
+            Some(ctx) => {
+                ctx.request_repaint_after(PROGRESS_REPAINT);
+                false
+            }
+            None => true,
+        })
     }
 
     fn poll_inner(&mut self) -> bool {
@@ -565,7 +631,7 @@ impl Engine {
         if !self.use_workers {
             return false;
         }
-        let lane = request.kind().lane();
+        let lane = request.kind().lane(self.lanes.len());
         if self.lanes[lane].is_none() {
             match lanes::Lane::spawn() {
                 Ok(l) => self.lanes[lane] = Some(l),
@@ -609,7 +675,7 @@ impl Engine {
                 self.lanes[lane_index] = None;
                 for job in self.jobs.iter_mut().flatten() {
                     if !job.local
-                        && job.request.kind().lane() == lane_index
+                        && job.request.kind().lane(self.lanes.len()) == lane_index
                         && job.state.is_running()
                     {
                         job.state = JobState::Failed(format!("the computation stopped: {why}"));
@@ -647,6 +713,23 @@ mod lanes {
         _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
     }
 
+    /// How many workers to start: `window.subdepthWorkers` if the page sets it (e.g. from
+    /// `?workers=N`), else one fewer than the cores (`navigator.hardwareConcurrency`, one core
+    /// stays with the page's drawing), between 1 and 3.
+    pub(super) fn count() -> usize {
+        let global = js_sys::global();
+        let set = js_sys::Reflect::get(&global, &"subdepthWorkers".into())
+            .ok()
+            .and_then(|v| v.as_f64());
+        let cores = js_sys::Reflect::get(&global, &"navigator".into())
+            .and_then(|n| js_sys::Reflect::get(&n, &"hardwareConcurrency".into()))
+            .ok()
+            .and_then(|v| v.as_f64())
+            .unwrap_or(2.0);
+        let n = set.unwrap_or(cores - 1.0);
+        (n.max(1.0) as usize).min(3)
+    }
+
     impl Lane {
         /// Starts the worker and hands it the compiled module.
         pub(super) fn spawn() -> Result<Lane, JsValue> {
@@ -658,11 +741,13 @@ mod lanes {
             let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(
                 move |e: web_sys::MessageEvent| {
                     if let Some(s) = e.data().as_string() {
+                        super::wake(&s);
                         i.borrow_mut().messages.push(s);
                     } else if let Ok(err) = js_sys::Reflect::get(&e.data(), &"fatal".into())
                         && let Some(s) = err.as_string()
                     {
                         i.borrow_mut().dead = Some(s);
+                        super::wake("\"failed\"");
                     }
                 },
             );
@@ -671,6 +756,7 @@ mod lanes {
                 Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(move |e: web_sys::ErrorEvent| {
                     e.prevent_default();
                     i.borrow_mut().dead = Some(e.message());
+                    super::wake("\"failed\"");
                 });
             worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
             worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
@@ -820,6 +906,31 @@ mod tests {
         );
         // The paper table is untouched.
         assert!(e.state(JobKind::Depth(Mode::Paper)).done().is_some());
+    }
+
+    #[test]
+    fn which_messages_wake_the_page() {
+        let progress =
+            r#"[{"kind":"constants","id":3,"state":{"running":{"fraction":0.25,"partial":null}}}]"#;
+        assert!(!wakes(progress));
+        for m in [
+            r#"[{"kind":"constants","id":3,"state":{"running":{"fraction":0.25,"partial":{"constants":{}}}}}]"#,
+            r#"[{"kind":"constants","id":3,"state":{"done":{"output":{},"text":null}}}]"#,
+            r#"[{"kind":"constants","id":3,"state":{"failed":{"message":"x"}}}]"#,
+            r#"[{"kind":"constants","id":3,"state":"cancelled"}]"#,
+        ] {
+            assert!(wakes(m), "{m}");
+        }
+        // The real shapes.
+        let u = Update {
+            kind: JobKind::Constants,
+            id: 3,
+            state: WireState::Running {
+                fraction: 0.25,
+                partial: None,
+            },
+        };
+        assert_eq!(serde_json::to_string(&[u]).unwrap(), progress);
     }
 
     #[test]

@@ -136,6 +136,10 @@ impl WebApp {
 
 impl eframe::App for WebApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        if FRAMES.with(Cell::get) == 0 {
+            // The workers' messages wake the page; no repainting every frame while they compute.
+            crate::engine::set_repaint_context(ui.ctx());
+        }
         // A permalink pasted into the address bar of the open page.
         let hash = location_hash();
         let hash = hash.trim_start_matches('#');

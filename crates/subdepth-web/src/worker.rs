@@ -359,7 +359,8 @@ impl Scheduler {
                     text,
                     task,
                 });
-                self.slots.sort_by_key(|s| s.kind.index());
+                // Quick jobs first, then submission order (ids grow).
+                self.slots.sort_by_key(|s| (!s.kind.is_quick(), s.id));
                 Vec::new()
             }
             Err(message) => vec![Update {
@@ -393,8 +394,8 @@ impl Scheduler {
         !self.slots.is_empty()
     }
 
-    /// Advances the jobs, in the priority order of [`JobKind::index`], for about `budget` of wall
-    /// time (at least one core step). Returns one update per job advanced: its progress, new
+    /// Advances the jobs (refinement and verification first, then in submission order) for
+    /// about `budget` of wall time (at least one core step). Returns one update per job advanced: its progress, new
     /// partial rows, or its end.
     pub fn run(&mut self, budget: Duration) -> Vec<Update> {
         let deadline = Instant::now() + budget;

@@ -1,0 +1,155 @@
+// Browser test of issue 10: the page computes in Web Workers, cancellable, with rows streaming
+// in — driven by input events on the real UI (the K field and its confirmation, the w field,
+// the Cancel button), plus `window.subdepth.run`.
+// Usage: node tests/browser/worker.mjs http://127.0.0.1:PORT/   (scripts/test-browser.sh runs it)
+// Prints one line per check and `N passed, N failed` last; exits 1 on any failure.
+import fs from "node:fs";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { launch, openReady, setK, sleep, startTimeline, state, stopTimeline, typeInto, click, until } from "./ui.mjs";
+
+const base = process.argv[2] || "http://127.0.0.1:8080/";
+const here = path.dirname(fileURLToPath(import.meta.url));
+const artifacts = path.join(here, "artifacts");
+fs.mkdirSync(artifacts, { recursive: true });
+
+let passed = 0;
+let failed = 0;
+function check(name, ok, detail = "") {
+  if (ok) {
+    passed++;
+    console.log(`ok - ${name}`);
+  } else {
+    failed++;
+    console.log(`not ok - ${name}${detail ? ": " + detail : ""}`);
+  }
+}
+async function attempt(name, f) {
+  try {
+    await f();
+  } catch (e) {
+    check(name, false, String(e && e.stack ? e.stack.split("\n").slice(0, 2).join(" ") : e));
+  }
+}
+
+const browser = await launch();
+const consoleErrors = [];
+async function newPage(label, url) {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+  page.on("console", (m) => {
+    if (m.type() === "error") consoleErrors.push(`${label}: ${m.text()}`);
+  });
+  page.on("pageerror", (e) => consoleErrors.push(`${label}: uncaught ${e}`));
+  await openReady(page, url);
+  return page;
+}
+
+const W0 = "3/256";
+const page = await newPage("worker", base + `#scheme=weissman6&p.w=${W0}`);
+await until(page, (s) => s.status === "done", 60000, "the first tables");
+
+await attempt("run() resolves with the same JSON as the synchronous hooks", async () => {
+  const r = await page.evaluate(async () => {
+    const c = { scheme: "dlm3", k0: 14, mode: "paper" };
+    const d = { scheme: "chaikin", beta: "0.097", eps: ["0.0008", "2.4e-11"], k0: 16, mode: "sound" };
+    const [rc, rd, tagged] = await Promise.all([window.subdepth.run(c), window.subdepth.run(d), window.subdepth.run({ constants: c })]);
+    return {
+      c: rc === window.subdepth.constants(c),
+      d: rd === window.subdepth.depth(d),
+      tagged: tagged === rc,
+      d4: JSON.parse(rc).curve[3].D.exact,
+      errors: [await window.subdepth.run('{"scheme": "nope"}'), await window.subdepth.run("not json"), await window.subdepth.run({ scheme: "dlm3", mode: "loud" }), await window.subdepth.run({ scheme: "chaikin", k0: 99 })].map((t) => JSON.parse(t).error),
+    };
+  });
+  check("run() resolves with the same JSON as the synchronous hooks", r.c && r.d && r.tagged && r.d4 === "1079/2048", JSON.stringify(r));
+  check(
+    "run() resolves bad requests as {error} with the core's message",
+    r.errors.every((e) => typeof e === "string") && r.errors[0].includes("unknown scheme 'nope'") && r.errors[3].includes("k0 must be between 1 and 22"),
+    JSON.stringify(r.errors),
+  );
+});
+
+await attempt("K = 20 through the K field: rows stream in before the walk ends", async () => {
+  await startTimeline(page);
+  const t0 = await setK(page, 20);
+  const s = await until(page, (s) => s.status === "done" && s.constants?.k0 === 20 && s.depth?.rows?.length === 20, 600000, "K = 20");
+  const frames = (await stopTimeline(page)).filter((f) => f.t >= t0);
+  // Frames while the constants walk ran and the page already showed rows 1..12 (or more).
+  const partial = frames.find((f) => f.c === "running" && f.shownRows >= 12 && f.shownRows < 20);
+  const fractions = frames.filter((f) => f.c === "running").map((f) => f.fraction).filter((f) => f !== null);
+  check(
+    "K = 20 through the K field: rows stream in before the walk ends",
+    !!partial && s.constants.curve.length === 20,
+    JSON.stringify({ partial, frames: frames.length, final: s.constants?.k0, shown: frames.map((f) => `${f.c}:${f.shownRows}`).join(" ") }),
+  );
+  check(
+    "the progress fraction is shown and grows while the constants walk runs",
+    fractions.length > 0 && fractions.every((f, i) => f >= 0 && f <= 1 && (i === 0 || f >= fractions[i - 1] - 1e-9)),
+    JSON.stringify(fractions.slice(0, 20)),
+  );
+  // The page shows exactly what the core computes for the request it shows.
+  const direct = await page.evaluate(async (req) => JSON.parse(await window.subdepth.run({ constants: req })), s.request);
+  check("the K = 20 table equals the core's answer for the shown request", JSON.stringify(direct) === JSON.stringify(s.constants), JSON.stringify(direct).slice(0, 200));
+  await page.screenshot({ path: path.join(artifacts, "worker-k20.png") });
+});
+
+await attempt("changing w during a K = 20 walk cancels it: the final table is the new w's", async () => {
+  // Start a new K = 20 walk by changing w, then change w again while it runs.
+  await typeInto(page, "param-w", "1/64");
+  await until(page, (s) => s.status === "running", 20000, "the walk for w = 1/64 to start");
+  await startTimeline(page);
+  const before = await state(page);
+  await typeInto(page, "param-w", "1/128");
+  const s = await until(page, (s) => s.status === "done" && s.constants?.scheme?.params?.w === "1/128" && s.constants?.k0 === 20, 600000, "the table for w = 1/128");
+  const frames = await stopTimeline(page);
+  // Once the final w's walk started, no table of w = 1/64 at K = 20 ever finished.
+  const stale = frames.find((f) => f.w === "1/64" && f.c === "done" && f.k === 20);
+  check(
+    "changing w during a K = 20 walk cancels it: the final table is the new w's",
+    before.constants_status === "running" && !stale && s.request?.params?.w === "1/128" && s.constants.curve.length === 20 && s.depth?.rows?.length === 20,
+    JSON.stringify({ stale, w: s.constants?.scheme?.params, rows: s.constants?.curve?.length }),
+  );
+  const direct = await page.evaluate(async (req) => JSON.parse(await window.subdepth.run({ constants: req })), s.request);
+  check("the new w's table equals the core's answer", JSON.stringify(direct) === JSON.stringify(s.constants));
+});
+
+await attempt("Cancel stops the walk and says so", async () => {
+  await typeInto(page, "param-w", "1/32");
+  await until(page, (s) => s.status === "running", 20000, "the walk for w = 1/32 to start");
+  await sleep(300);
+  await click(page, "cancel");
+  const s = await until(page, (s) => s.status !== "running", 10000, "the walk to stop");
+  await sleep(1500);
+  const later = await state(page);
+  check(
+    "Cancel stops the walk and says so",
+    s.status === "cancelled" && later.status === "cancelled" && later.constants_status === "cancelled" && !(later.constants?.k0 === 20 && later.constants?.scheme?.params?.w === "1/32"),
+    JSON.stringify({ status: s.status, later: later.status, c: later.constants_status, d: later.depth_status, k0: later.constants?.k0 }),
+  );
+  await page.screenshot({ path: path.join(artifacts, "worker-cancelled.png") });
+  // The message is on the page (the DOM mirror holds the text the canvas shows).
+  const text = await page.evaluate(() => document.getElementById("subdepth-mirror")?.textContent || "");
+  check("the page says the walk was cancelled", /cancel/i.test(text), text.slice(0, 200));
+  // The rows finished before the cancel stay shown.
+  const rows = await page.evaluate(() => document.querySelectorAll("#mirror-constants tbody tr").length);
+  check("the rows finished before the cancel stay shown", rows >= 12 && rows < 20, String(rows));
+});
+
+await attempt("the served wasm is compressed", async () => {
+  const r = await page.evaluate(async () => {
+    const res = await fetch("./pkg/subdepth_web_bg.wasm");
+    const bytes = (await res.arrayBuffer()).byteLength;
+    const entry = performance.getEntriesByName(new URL("./pkg/subdepth_web_bg.wasm", location.href).href).pop();
+    return { encoding: res.headers.get("content-encoding"), type: res.headers.get("content-type"), bytes, transfer: entry?.encodedBodySize };
+  });
+  check(
+    "the served wasm is compressed",
+    r.encoding === "gzip" && r.type === "application/wasm" && r.transfer > 0 && r.transfer < r.bytes / 2,
+    JSON.stringify(r),
+  );
+});
+
+check("no console errors", consoleErrors.length === 0, consoleErrors.join(" | "));
+await browser.close();
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);
