@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup-web.sh
 
-PROFILE="${SUBDEPTH_WEB_PROFILE:-release}"
+PROFILE="${SUBDEPTH_WEB_PROFILE:-web}"
 t0=$(date +%s)
 cargo build --profile "$PROFILE" --target wasm32-unknown-unknown -p subdepth-web --locked
 WASM="target/wasm32-unknown-unknown/$PROFILE/subdepth_web.wasm"

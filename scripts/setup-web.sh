@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what the web build needs, only what is missing: the wasm32 target and
-# wasm-bindgen-cli at exactly the version crates/subdepth-web pins. Idempotent.
+# wasm-bindgen-cli at exactly the version crates/subdepth-web pins, and (optional: the build
+# skips the .br files without it) Debian's brotli for the precompressed wasm. Idempotent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,4 +21,10 @@ have="$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)"
 if [ "$have" != "$WASM_BINDGEN_VERSION" ]; then
   echo "setup-web: installing wasm-bindgen-cli $WASM_BINDGEN_VERSION (found: ${have:-none})"
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
+fi
+
+if ! command -v brotli >/dev/null 2>&1 && command -v apt-get >/dev/null 2>&1; then
+  echo "setup-web: installing Debian's brotli (optional: for web/pkg/*.br)"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y brotli >/dev/null 2>&1 \
+    || echo "setup-web: brotli not installed; the page is served gzip-compressed only"
 fi

@@ -89,12 +89,26 @@ const frames = await stopTimeline(page);
 const engine = JSON.parse(await page.evaluate(() => window.subdepth.engineStats(false)));
 const after = frames.filter((f) => f.t >= t0);
 const first = (pred) => after.find(pred)?.t;
-const tRows12 = first((f) => f.rows >= Math.min(12, K) && f.w === "3/256");
+// Rows the page shows (its DOM mirror), while the walk still runs.
+const tRows12 = first((f) => f.shownRows >= Math.min(12, K) && f.t > t0 && (f.c === "running" || f.k === K));
 const tD = first((f) => f.c === "done" && f.k === K);
 const tDepth = first((f) => f.d === "done" && f.drows === K && f.dk === K);
-const during = after.filter((f) => f.t <= (tDepth ?? Infinity)).slice(1).map((f) => f.gap);
+const duringFrames = after.filter((f) => f.t <= (tDepth ?? Infinity));
+const during = duringFrames.slice(1).map((f) => f.gap);
+const eguiFrames = duringFrames.length ? duringFrames[duringFrames.length - 1].egui - duringFrames[0].egui : null;
+if (process.env.BENCH_TIMELINE) console.log(JSON.stringify(duringFrames.map((f) => [Math.round(f.t - t0), Math.round(f.gap), f.egui, f.c, f.d, f.shownRows])));
 const shot = path.join(os.tmpdir(), "subdepth-bench.png");
 await page.screenshot({ path: shot });
+// The same two requests through window.subdepth.run (a worker, no UI): the wasm's own speed.
+const direct = await page.evaluate(async ([c, d]) => {
+  const time = async (r) => {
+    const t = performance.now();
+    await window.subdepth.run(r);
+    return performance.now() - t;
+  };
+  await time({ constants: { ...c, k0: 12 } }); // start the worker
+  return { constants: await time({ constants: c }), depth: await time({ depth: d }) };
+}, [done.request, done.depth_request]);
 await browser.close();
 
 // The native CLI on the same requests.
@@ -112,9 +126,10 @@ const diff = (k) => Math.round((gaps.job[k] - gaps.drawing[k]) * 10) / 10;
 console.log(`bench-web: weissman6, w = 3/256, K = ${K}, sound mode, 1400×1000`);
 console.log(`  UI (input events): rows 1..12 after ${ui.firstRows} ms, full D table after ${ui.dTable} ms, full depth table after ${ui.depthTable} ms`);
 console.log(`  native CLI (best of 3): constants ${r1(nc.ms)} ms ${JSON.stringify(nc.runs)}, depth ${r1(nd.ms)} ms ${JSON.stringify(nd.runs)}; the D table shown equals the CLI's JSON: ${same}`);
+console.log(`  window.subdepth.run (a worker, no UI): constants ${r1(direct.constants)} ms, depth ${r1(direct.depth)} ms: wasm / native ${(direct.constants / nc.ms).toFixed(2)} and ${(direct.depth / nd.ms).toFixed(2)}`);
 console.log(`  ratio UI / native: D table ${ratio.dTable.toFixed(2)}, depth table ${ratio.depthTable.toFixed(2)} (target <= 1.5)`);
 console.log(`  rAF gaps (ms): idle ${JSON.stringify(gaps.idle)}; drawing every frame ${JSON.stringify(gaps.drawing)}; during the job ${JSON.stringify(gaps.job)}`);
 console.log(`  job minus drawing: median ${diff("median")} ms, p90 ${diff("p90")} ms, max ${diff("max")} ms (target: no computation-caused gap above 50 ms)`);
-console.log(`  main thread in Engine::poll during the job: ${JSON.stringify(engine)}`);
+console.log(`  main thread in Engine::poll during the job: ${JSON.stringify(engine)}; frames egui drew during the job: ${eguiFrames}`);
 console.log(`  screenshot: ${shot}`);
-console.log(JSON.stringify({ K, ui, native: { constants: r1(nc.ms), depth: r1(nd.ms) }, ratio, gaps, engine, same }));
+console.log(JSON.stringify({ K, ui, native: { constants: r1(nc.ms), depth: r1(nd.ms) }, worker: direct, ratio, gaps, engine, same }));

@@ -125,6 +125,7 @@ export async function startTimeline(page) {
       // The rows the page shows (its DOM mirror holds the tables drawn on the canvas).
       const shown = (id) => document.querySelectorAll(`#mirror-${id} tbody tr`).length;
       tl.frames.push({
+        egui: window.subdepth.frames ? window.subdepth.frames() : null,
         shownRows: shown("constants"),
         shownDepthRows: shown("depth"),
         t: now,

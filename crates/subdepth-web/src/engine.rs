@@ -48,8 +48,10 @@ use crate::worker::{Scheduler, Update, WireState};
 pub const FRAME_BUDGET: Duration = Duration::from_millis(6);
 
 /// How often a page waiting for a worker repaints to show the percentage and ETA (new rows and
-/// results repaint at once).
-pub const PROGRESS_REPAINT: Duration = Duration::from_millis(250);
+/// results repaint at once). Once a second: drawing a frame costs little on a GPU, but with
+/// software rendering (~100-250 ms a frame on a loaded 2-core machine) more frequent repaints
+/// would take the worker's core.
+pub const PROGRESS_REPAINT: Duration = Duration::from_millis(1000);
 
 thread_local! {
     static REPAINT: std::cell::RefCell<Option<egui::Context>> = const { std::cell::RefCell::new(None) };
