@@ -344,12 +344,12 @@ await attempt("a 20 px slider drag changes w by less than the slider's range", a
   await p.waitForTimeout(600); // held still: nothing may run away
   const still = await state(p);
   await p.mouse.up();
-  const w = Number(eval(String(still.request.scheme.params.w)));
+  const w = Number(eval(String(still.request.params.w)));
   const dw = Math.abs(w - w0);
   check(
     "a 20 px slider drag changes w by less than the slider's range",
-    dw > 0 && dw < 0.1545 && w >= 0 && w <= 0.1545 && held.request.scheme.params.w === still.request.scheme.params.w,
-    JSON.stringify({ w0, w: still.request.scheme.params.w, held: held.request.scheme.params.w, slider: sl }),
+    dw > 0 && dw < 0.1545 && w >= 0 && w <= 0.1545 && held.request.params.w === still.request.params.w,
+    JSON.stringify({ w0, w: still.request.params.w, held: held.request.params.w, slider: sl }),
   );
   await p.close();
 });
@@ -368,15 +368,15 @@ await attempt("typing + 1 into a preset's a1[1] lands every character and keeps 
   await p.waitForTimeout(300);
   // Still focused: one more key lands in the same field.
   await p.keyboard.type("0", { delay: 120 });
-  const s = await until(p, (s) => s.request?.scheme?.a1?.[1] === "1/2 + w + 10", 5000);
+  const s = await until(p, (s) => s.request?.a1?.[1] === "1/2 + w + 10", 5000);
   const after = await widgets(p);
   const moved = ["a0[0]", "a0[1]", "a1[0]", "a1[1]", "beta", "eps", "tab-constants"].filter(
     (k) => before[k] && after[k] && (Math.abs(before[k][0] - after[k][0]) > 0.5 || Math.abs(before[k][1] - after[k][1]) > 0.5),
   );
   check(
     "typing + 1 into a preset's a1[1] lands every character and keeps focus",
-    s.request?.scheme?.a1?.[1] === "1/2 + w + 10" && s.request.scheme.a0?.[1] === "1" && moved.length === 0,
-    JSON.stringify({ a0: s.request?.scheme?.a0, a1: s.request?.scheme?.a1, moved }),
+    s.request?.a1?.[1] === "1/2 + w + 10" && s.request.a0?.[1] === "1" && moved.length === 0,
+    JSON.stringify({ a0: s.request?.a0, a1: s.request?.a1, moved }),
   );
   await p.close();
 });
@@ -503,13 +503,17 @@ await attempt("at 390 px every table is fully reachable by scrolling", async () 
       await p.mouse.wheel(0, 120);
       await p.waitForTimeout(60);
     }
-    for (let i = 0; i < 60; i++) {
+    // A sideways swipe over the table scrolls it (as a finger would).
+    for (let i = 0; i < 20; i++) {
       last = await widget(p, `table-${name}-last`);
       if (last.x + last.w <= 390) break;
       const view = await widget(p, `table-${name}-view`);
-      await p.mouse.move(view.cx, Math.min(view.cy, 800));
-      await p.mouse.wheel(120, 0);
-      await p.waitForTimeout(60);
+      const y = Math.min(view.y + 30, 800);
+      await p.mouse.move(view.x + view.w - 10, y);
+      await p.mouse.down();
+      for (let k = 1; k <= 8; k++) await p.mouse.move(view.x + view.w - 10 - 25 * k, y);
+      await p.mouse.up();
+      await p.waitForTimeout(300);
     }
     last = await widget(p, `table-${name}-last`);
     results[name] = last;

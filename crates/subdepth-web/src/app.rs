@@ -372,32 +372,41 @@ impl CalcApp {
     }
 
     fn top_bar(&mut self, ui: &mut egui::Ui) {
+        let wide = ui.available_width() >= WIDE;
         ui.horizontal_wrapped(|ui| {
             ui.heading("subdepth");
-            ui.label("subdivision depth calculator");
-            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                let theme = if self.settings.dark {
-                    "Light theme"
-                } else {
-                    "Dark theme"
-                };
-                if ui.button(theme).clicked() {
-                    self.settings.dark = !self.settings.dark;
-                }
-                let r = ui
-                    .toggle_value(&mut self.text_view, "Text view")
-                    .on_hover_text(
-                        "Show the results as plain HTML tables (for screen readers and copying)",
-                    );
-                place("text-view", r.rect);
-                let r = ui.button("Copy permalink");
-                place("copy-permalink", r.rect);
-                if r.clicked() {
-                    let full = crate::platform_url(&format!("#{}", self.fragment()));
-                    self.copy(&ui.ctx().clone(), "permalink", full);
-                }
-            });
+            if wide {
+                ui.label("subdivision depth calculator");
+                ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                    self.top_buttons(ui);
+                });
+            } else {
+                self.top_buttons(ui);
+            }
         });
+    }
+
+    fn top_buttons(&mut self, ui: &mut egui::Ui) {
+        let theme = if self.settings.dark {
+            "Light theme"
+        } else {
+            "Dark theme"
+        };
+        if ui.button(theme).clicked() {
+            self.settings.dark = !self.settings.dark;
+        }
+        let r = ui
+            .toggle_value(&mut self.text_view, "Text view")
+            .on_hover_text(
+                "Show the results as plain HTML tables (for screen readers and copying)",
+            );
+        place("text-view", r.rect);
+        let r = ui.button("Copy permalink");
+        place("copy-permalink", r.rect);
+        if r.clicked() {
+            let full = crate::platform_url(&format!("#{}", self.fragment()));
+            self.copy(&ui.ctx().clone(), "permalink", full);
+        }
     }
 
     /// The left pane (or the top of the phone's column): explanation, scheme, settings.

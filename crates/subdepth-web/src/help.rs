@@ -165,7 +165,8 @@ pub fn math(text: &str, size: f32, color: egui::Color32) -> LayoutJob {
             } else {
                 (chars[i + 1].to_string(), i + 2)
             };
-            job.append(&group, 0.0, script(c == '^'));
+            // A script inside a script (`D_{k_0}`) is set at the same script level: `k0`.
+            job.append(&group.replace(['_', '^'], ""), 0.0, script(c == '^'));
             i = next;
         } else {
             run.push(c);
@@ -240,6 +241,8 @@ mod tests {
         assert_eq!(job.sections[1].format.valign, egui::Align::TOP);
         assert_eq!(job.sections[5].format.valign, egui::Align::BOTTOM);
         assert_eq!(plain("D_{k_0}"), "D_k0");
+        let d = math("D_{k_0}", 15.0, egui::Color32::WHITE);
+        assert_eq!(&d.text, "Dk0");
         assert_eq!(plain("‖F^{k+1} − F^k‖_∞"), "‖F^k+1 − F^k‖∞");
     }
 }

@@ -106,7 +106,6 @@ impl CalcApp {
             let note = format!(
                 "Each +1 doubles the time; K ≥ {CONFIRM_K0} asks first. The core's cap is {MAX_K0}."
             );
-            ui.add_space(ui.spacing().interact_size.y + ui.spacing().item_spacing.y);
             let r = message_slot(
                 ui,
                 2,
@@ -116,10 +115,11 @@ impl CalcApp {
                 }),
             );
             place("K-slot", r.rect);
+            // The height of the confirmation's buttons, so that nothing below moves.
+            ui.add_space(ui.spacing().interact_size.y + ui.spacing().item_spacing.y);
         }
         ui.horizontal_wrapped(|ui| {
-            symbol_label(ui, "mode", "Mode:", Topic::Sound);
-            ui.label(":");
+            symbol_label(ui, "Mode:", "Mode:", Topic::Sound);
             ui.radio_value(&mut self.settings.mode, Mode::Sound, "sound")
                 .on_hover_text(Topic::Sound.text());
             ui.radio_value(&mut self.settings.mode, Mode::Paper, "paper")
