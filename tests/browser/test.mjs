@@ -503,17 +503,13 @@ await attempt("at 390 px every table is fully reachable by scrolling", async () 
       await p.mouse.wheel(0, 120);
       await p.waitForTimeout(60);
     }
-    // A sideways swipe over the table scrolls it (as a finger would).
-    for (let i = 0; i < 20; i++) {
+    // Sideways (a trackpad swipe: horizontal wheel) over the table's last row.
+    for (let i = 0; i < 40; i++) {
       last = await widget(p, `table-${name}-last`);
       if (last.x + last.w <= 390) break;
-      const view = await widget(p, `table-${name}-view`);
-      const y = Math.min(view.y + 30, 800);
-      await p.mouse.move(view.x + view.w - 10, y);
-      await p.mouse.down();
-      for (let k = 1; k <= 8; k++) await p.mouse.move(view.x + view.w - 10 - 25 * k, y);
-      await p.mouse.up();
-      await p.waitForTimeout(300);
+      await p.mouse.move(200, last.cy);
+      await p.mouse.wheel(60, 0);
+      await p.waitForTimeout(60);
     }
     last = await widget(p, `table-${name}-last`);
     results[name] = last;

@@ -16,6 +16,7 @@ impl CalcApp {
         let mut pin = None;
         let out = egui::ScrollArea::horizontal()
             .id_salt(format!("{id}-scroll"))
+            .auto_shrink([false, true])
             .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
             .show(ui, |ui| {
                 let mut last = egui::Rect::NOTHING;
@@ -38,14 +39,25 @@ impl CalcApp {
                             ui.end_row();
                         }
                     });
+                // The scroll width must reach past the last column, whatever the grid
+                // reported: otherwise a phone cannot scroll to it.
+                let left = ui.min_rect().left();
+                if last.is_positive() {
+                    ui.allocate_space(egui::vec2(last.right() + 12.0 - left, 0.0));
+                }
                 last
             });
-        place(&format!("table-{id}-view"), out.inner_rect);
+        // The visible part of the table (the output's rect is the space it could take).
+        let view = egui::Rect::from_min_size(
+            out.inner_rect.min,
+            out.inner_rect.size().min(out.content_size),
+        );
+        place(&format!("table-{id}-view"), view);
         if out.inner.is_positive() {
             place(&format!("table-{id}-last"), out.inner);
         }
         if out.content_size.x > out.inner_rect.width() + 1.0 {
-            ui.small("Scroll sideways for more columns →");
+            ui.small("Scroll sideways for more columns >>");
         }
         if let Some(t) = pin {
             self.pinned = Some(t);

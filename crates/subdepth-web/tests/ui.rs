@@ -477,3 +477,77 @@ fn dragged_point_stays_under_the_cursor_and_clicks_add_points() {
     h.run();
     assert_eq!(h.state().settings.polygon.len(), n + 1);
 }
+
+#[test]
+fn phone_tables_are_reachable_by_scrolling() {
+    let mut app = CalcApp::default();
+    app.settings.tab = subdepth_web::model::Tab::Depth;
+    let mut h = harness_sized(app, 390.0, 844.0);
+    h.run();
+    for _ in 0..60 {
+        let b = h.get_by_label("Copy depth CSV").rect();
+        if b.bottom() < 844.0 {
+            break;
+        }
+        h.hover_at(egui::pos2(195.0, 300.0));
+        h.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(0.0, -120.0),
+            phase: egui::TouchPhase::Move,
+            modifiers: Modifiers::NONE,
+            source: egui::MouseWheelSource::Unknown,
+        });
+        h.run();
+    }
+    let b = h.get_by_label("Copy depth CSV").rect();
+    assert!(
+        b.bottom() < 844.0,
+        "the end of the depth tab is reachable: {b:?}"
+    );
+}
+
+#[test]
+fn phone_tables_scroll_sideways() {
+    let mut app = CalcApp::default();
+    app.settings.tab = subdepth_web::model::Tab::Depth;
+    let mut h = harness_sized(app, 390.0, 2000.0);
+    h.run();
+    let place = |name: &str| -> egui::Rect {
+        let s: serde_json::Value = serde_json::from_str(&subdepth_web::api::state_json()).unwrap();
+        let r = &s["widgets"][name];
+        egui::Rect::from_min_size(
+            egui::pos2(r[0].as_f64().unwrap() as f32, r[1].as_f64().unwrap() as f32),
+            egui::vec2(r[2].as_f64().unwrap() as f32, r[3].as_f64().unwrap() as f32),
+        )
+    };
+    let view = place("table-depth-view");
+    assert!(
+        view.right() <= 390.0,
+        "the table's viewport fits the screen: {view:?}"
+    );
+    assert!(
+        place("table-depth-last").right() > 390.0,
+        "the last column starts off screen"
+    );
+    // Sideways wheel (a trackpad swipe) over the table.
+    for _ in 0..20 {
+        let last = place("table-depth-last");
+        if last.right() <= 390.0 {
+            break;
+        }
+        h.hover_at(egui::pos2(200.0, last.center().y));
+        h.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(-60.0, 0.0),
+            phase: egui::TouchPhase::Move,
+            modifiers: Modifiers::NONE,
+            source: egui::MouseWheelSource::Unknown,
+        });
+        h.run();
+    }
+    assert!(
+        place("table-depth-last").right() <= 390.0,
+        "reached by scrolling sideways: {:?}",
+        place("table-depth-last")
+    );
+}
