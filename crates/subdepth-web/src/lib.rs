@@ -8,7 +8,6 @@
 pub mod adapter;
 pub mod api;
 pub mod app;
-pub mod compute;
 pub mod editor;
 pub mod engine;
 pub mod export;
