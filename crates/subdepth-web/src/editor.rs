@@ -175,19 +175,25 @@ impl CalcApp {
                 };
                 for (i, t) in texts.iter_mut().enumerate() {
                     let bad = errors.get(i).is_some_and(|e| e.is_some());
-                    ui.scope(|ui| {
-                        ui.spacing_mut().item_spacing.x = 2.0;
-                        let label = ui.small(format!("{name}[{i}]"));
-                        let r = ui
-                            .add(
-                                egui::TextEdit::singleline(t)
-                                    .id(egui::Id::unique(("rule", rule, i)))
-                                    .desired_width(70.0),
-                            )
-                            .labelled_by(label.id);
-                        mark_error(ui, &r, bad);
-                        place(&format!("{name}[{i}]"), r.rect);
-                    });
+                    // Label and field as one block, so that a narrow screen wraps them together.
+                    let block = egui::vec2(118.0, ui.spacing().interact_size.y);
+                    ui.allocate_ui_with_layout(
+                        block,
+                        egui::Layout::left_to_right(egui::Align::Center),
+                        |ui| {
+                            ui.spacing_mut().item_spacing.x = 2.0;
+                            let label = ui.small(format!("{name}[{i}]"));
+                            let r = ui
+                                .add(
+                                    egui::TextEdit::singleline(t)
+                                        .id(egui::Id::unique(("rule", rule, i)))
+                                        .desired_width(70.0),
+                                )
+                                .labelled_by(label.id);
+                            mark_error(ui, &r, bad);
+                            place(&format!("{name}[{i}]"), r.rect);
+                        },
+                    );
                 }
                 let add = ui
                     .small_button("+")

@@ -494,7 +494,11 @@ impl CalcApp {
         ui.horizontal_wrapped(|ui| {
             ui.strong("Measured");
             symbol_label(ui, "‖F^{k+1} − F^k‖_∞", "‖F^k+1 − F^k‖∞", Topic::StepNorm);
-            ui.strong("against Theorem 1's bound");
+            ui.strong(if surface {
+                "against Theorem 4's bound"
+            } else {
+                "against Theorem 1's bound"
+            });
             symbol_label(ui, "γ‖Δf^k‖_∞", "γ‖Δf^k‖∞", Topic::StepBound);
             ui.strong(if surface {
                 "(surface, Theorem 4)"

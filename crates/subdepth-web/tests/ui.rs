@@ -279,6 +279,15 @@ fn phone_width_is_one_column() {
     let tab = h.get_by_label("Constants").rect();
     assert!(tab.top() > a.bottom(), "results below the inputs");
     assert!(a.right() <= 390.0);
+    // A rule entry's label and field stay on one line (they wrap together).
+    let mut h = harness_sized(with_preset("dlg4"), 390.0, 844.0);
+    h.run();
+    for i in 0..4 {
+        let label = h.get_by_value(&format!("a0[{i}]")).rect();
+        let field = h.get_by_label(&format!("a0[{i}]")).rect();
+        assert!((label.center().y - field.center().y).abs() < 6.0, "a0[{i}]: {label:?} {field:?}");
+        assert!(field.right() <= 390.0);
+    }
 }
 
 #[test]
