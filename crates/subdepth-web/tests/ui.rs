@@ -285,7 +285,10 @@ fn phone_width_is_one_column() {
     for i in 0..4 {
         let label = h.get_by_value(&format!("a0[{i}]")).rect();
         let field = h.get_by_label(&format!("a0[{i}]")).rect();
-        assert!((label.center().y - field.center().y).abs() < 6.0, "a0[{i}]: {label:?} {field:?}");
+        assert!(
+            (label.center().y - field.center().y).abs() < 6.0,
+            "a0[{i}]: {label:?} {field:?}"
+        );
         assert!(field.right() <= 390.0);
     }
 }
