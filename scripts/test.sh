@@ -16,7 +16,7 @@ cargo fmt --all -- --check
 step "cargo clippy (native, all targets, -D warnings)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
-step "pdflatex for the LaTeX export tests"
+step "pdflatex with amsmath and booktabs (the LaTeX export and explain tests compile their output)"
 scripts/setup-tex.sh
 
 step "cargo test (workspace: unit, integration, property and doc tests)"
