@@ -9,7 +9,7 @@ use subdepth_core::depth_request::DepthRequest;
 use subdepth_core::expr::{Bindings, parse_expr, parse_value};
 use subdepth_core::presets::PresetError;
 use subdepth_core::request::SchemeSpec;
-use subdepth_core::scheme::{Scheme, SchemeError};
+use subdepth_core::scheme::{Rule, Scheme, SchemeError};
 
 use crate::model::Settings;
 
@@ -70,7 +70,7 @@ impl FieldErrors {
                 }
             }
         }
-        let entries = |rule: &'static str, texts: &[String]| -> Vec<Option<String>> {
+        let entries = |rule: Rule, texts: &[String]| -> Vec<Option<String>> {
             texts
                 .iter()
                 .enumerate()
@@ -86,8 +86,8 @@ impl FieldErrors {
                 })
                 .collect()
         };
-        out.a0 = entries("a0", &s.a0);
-        out.a1 = entries("a1", &s.a1);
+        out.a0 = entries(Rule::Even, &s.a0);
+        out.a1 = entries(Rule::Odd, &s.a1);
         out.unequal = s.a0.len() != s.a1.len();
         let entry_errors = out.a0.iter().chain(&out.a1).any(Option::is_some);
         if !entry_errors && out.params.is_empty() {
