@@ -112,3 +112,32 @@ pub(crate) struct ConstantsArgs {
     #[arg(long)]
     pub(crate) json: bool,
 }
+
+/// `--closed [rows|cols|both|none]`: which wrap-around edges a polygon or grid has. A bare
+/// `--closed` is `both` (a closed curve; a grid closed in both directions). In a grid file,
+/// row i is the i-th block of points: `rows` closes every row (each block is a closed curve),
+/// `cols` closes every column (the last block joins the first).
+#[derive(ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) enum ClosedArg {
+    /// Open (the default without --closed).
+    #[default]
+    None,
+    /// Every row (block of the file) is closed: its last point joins its first.
+    Rows,
+    /// Every column is closed: the last block joins the first.
+    Cols,
+    /// Closed in both directions (a torus); for a curve: closed.
+    Both,
+}
+
+impl From<ClosedArg> for subdepth_core::polygon::Closure {
+    fn from(c: ClosedArg) -> Self {
+        use subdepth_core::polygon::Closure;
+        match c {
+            ClosedArg::None => Closure::None,
+            ClosedArg::Rows => Closure::Rows,
+            ClosedArg::Cols => Closure::Cols,
+            ClosedArg::Both => Closure::Both,
+        }
+    }
+}

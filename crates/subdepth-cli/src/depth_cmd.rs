@@ -6,9 +6,9 @@ use clap::{Args, ValueEnum};
 use subdepth_core::Mode;
 use subdepth_core::depth::Rounding;
 use subdepth_core::depth_request::{DepthReport, DepthRequest, PolygonInput};
-use subdepth_core::polygon::Norm;
+use subdepth_core::polygon::{Closure, Norm};
 
-use crate::args::{ModeArg, SchemeArgs};
+use crate::args::{ClosedArg, ModeArg, SchemeArgs};
 use crate::output::{print_json, print_scheme};
 use crate::progress::drive;
 
@@ -68,9 +68,18 @@ pub(crate) struct DepthArgs {
     /// blank lines.
     #[arg(long, value_name = "FILE")]
     pub(crate) polygon: Option<PathBuf>,
-    /// The polygon is closed (β also measures the closing edge).
-    #[arg(long)]
-    pub(crate) closed: bool,
+    /// The polygon is closed: β also measures the closing edge. For a grid (--surface) bare
+    /// --closed closes both directions; `rows` closes every row (each block of the file),
+    /// `cols` every column (the last block joins the first). Only with --polygon.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "WHICH",
+        num_args = 0..=1,
+        default_missing_value = "both",
+        requires = "polygon"
+    )]
+    pub(crate) closed: Option<ClosedArg>,
     /// The norm on R^N for polygon differences.
     #[arg(long, value_enum, default_value_t = NormArg::Max)]
     pub(crate) norm: NormArg,
@@ -115,7 +124,7 @@ impl DepthArgs {
             beta: self.beta.clone(),
             betas: None,
             polygon: polygon.as_ref().map(|p| PolygonInput::Text(p.1.clone())),
-            closed: self.closed,
+            closed: self.closed.unwrap_or_default().into(),
             norm: Some(self.norm.into()),
             eps: self.eps.clone(),
             k0: Some(self.k0),
@@ -160,7 +169,16 @@ fn print_human(r: &DepthReport) {
     }
     println!("γ (Theorem 1) = {} ≈ {:.6}", r.gamma, r.gamma.value());
     match &r.betas {
-        Some(b) => println!("β1, β2, β3 = {}, {}, {}", b[0], b[1], b[2]),
+        Some(b) => println!(
+            "β1, β2, β3 = {}, {}, {}{}",
+            b[0],
+            b[1],
+            b[2],
+            match r.closed {
+                Closure::None => String::new(),
+                c => format!(" (closed: {c}, wrap-around edges measured)"),
+            }
+        ),
         None => println!("β = {} ≈ {:.6}", r.beta, r.beta.value()),
     }
     let pre = match (r.surface, r.mode) {

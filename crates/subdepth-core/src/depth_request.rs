@@ -8,10 +8,23 @@
 //! ```
 //!
 //! `beta` may be replaced by `polygon`: a curve as points `[["0","0"],["1","0"],…]`, a surface as
-//! a grid `[[["0","0","0"],…],…]`, or the text of a polygon file (see [`crate::polygon`]); with
-//! `closed: true` a curve also measures `p_0 − p_{n−1}`, and `norm` is `"max"` (default) or
-//! `"euclidean"`. For a surface, `beta` sets `β1 = β2 = β3`, or `betas: ["b1","b2","b3"]` gives
-//! them separately.
+//! a grid `[[["0","0","0"],…],…]`, or the text of a polygon file (see [`crate::polygon`]); and
+//! `norm` is `"max"` (default) or `"euclidean"`. For a surface, `beta` sets `β1 = β2 = β3`, or
+//! `betas: ["b1","b2","b3"]` gives them separately.
+//!
+//! `closed` ([`Closure`]) says which wrap-around edges β measures: `true` or `"both"` (a closed
+//! curve, `p_0 − p_{n−1}`; a grid closed in both directions), `false` or `"none"` (default), and
+//! for grids `"rows"` (every row, i.e. every block of the file or inner list of `polygon`, is
+//! closed: `p_{i,0} − p_{i,n−1}`) or `"cols"` (every column is closed: the last row joins the
+//! first, `p_{0,j} − p_{m−1,j}`). It only applies to a `polygon`: with `beta`/`betas` given,
+//! or `"rows"`/`"cols"` on a curve, the request is refused rather than the flag ignored.
+//!
+//! The sound bound holds for every closure: eq. (5) is the same local rule on a periodic
+//! direction (indices mod the period), the difference fields `Δ^1`, `Δ^2` of a periodic grid
+//! still evolve by `S_b ⊗ S_a` and `S_a ⊗ S_b` (their norms on periodic sequences are at most
+//! the norms on all bounded sequences, `F_k G_k`), and the step identity of
+//! [`crate::bounds::sound_surface_factor`] is local; what changes is that `β1`, `β2` must
+//! include the wrap-around differences, as [`crate::polygon::grid_betas`] does here.
 //!
 //! The report:
 //!
@@ -45,7 +58,7 @@ use crate::convolution::JobStatus;
 use crate::depth::{Rounding, SoundTail, paper_depth};
 use crate::exact::Exact;
 use crate::polygon::{
-    Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
+    Closure, Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
 };
 use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec, parse_num};
 
@@ -76,8 +89,9 @@ pub struct DepthRequest {
     pub betas: Option<Vec<String>>,
     /// The control polygon or grid to measure β from.
     pub polygon: Option<PolygonInput>,
-    /// A closed curve (β also measures the closing edge).
-    pub closed: bool,
+    /// Which wrap-around edges β measures (module docs): `true`/`"both"`, `false`/`"none"`,
+    /// `"rows"`, `"cols"`.
+    pub closed: Closure,
     /// The norm on `R^N` (default max).
     pub norm: Option<Norm>,
     /// The tolerances ε (exact expressions, each `> 0`).
@@ -129,6 +143,8 @@ pub struct DepthReport {
     pub rounding: Option<Rounding>,
     /// Surfaces or curves.
     pub surface: bool,
+    /// The closure β was measured with (`false` when β was given directly).
+    pub closed: Closure,
     /// The scheme, exactly.
     pub scheme: SchemeInfo,
     /// What `k` counts: `"blocks of k0 steps"` (paper) or `"refinement steps"` (sound).
@@ -191,6 +207,12 @@ impl DepthRequest {
             }
         };
         let poly_err = |e: PolygonError| RequestError::Invalid(e.to_string());
+        if self.polygon.is_none() && self.closed != Closure::None {
+            return Err(RequestError::Invalid(format!(
+                "closed ({}) changes how β is measured from a polygon; with beta or betas given it would change nothing: give polygon or drop closed",
+                self.closed
+            )));
+        }
         if let Some(b) = &self.beta {
             let b = check(parse_num("beta", b)?)?;
             return Ok(if self.surface {
@@ -231,12 +253,21 @@ impl DepthRequest {
             ),
         };
         match (data, self.surface) {
-            (PolygonData::Curve(p), false) => Ok(Betas::Curve(
-                curve_beta(&p, self.closed, norm).map_err(poly_err)?,
-            )),
-            (PolygonData::Grid(g), true) => {
-                Ok(Betas::Surface(grid_betas(&g, norm).map_err(poly_err)?))
+            (PolygonData::Curve(p), false) => {
+                let closed = match self.closed {
+                    Closure::None => false,
+                    Closure::Both => true,
+                    c => {
+                        return Err(RequestError::Invalid(format!(
+                            "closed: '{c}' names a direction of a surface grid; a curve is closed with true (or \"both\"), open with false"
+                        )));
+                    }
+                };
+                Ok(Betas::Curve(curve_beta(&p, closed, norm).map_err(poly_err)?))
             }
+            (PolygonData::Grid(g), true) => Ok(Betas::Surface(
+                grid_betas(&g, self.closed, norm).map_err(poly_err)?,
+            )),
             (PolygonData::Curve(_), true) => Err(RequestError::Invalid(
                 "a surface needs a grid: rows of points separated by blank lines".into(),
             )),
@@ -277,6 +308,7 @@ impl DepthRequest {
             job,
             scheme,
             info,
+            closed: self.closed,
             mode,
             k0,
             eps,
@@ -298,6 +330,7 @@ pub struct DepthJob {
     job: ConstantsJob,
     scheme: crate::scheme::Scheme,
     info: SchemeInfo,
+    closed: Closure,
     mode: Mode,
     k0: usize,
     eps: Vec<(String, BigRational)>,
@@ -320,6 +353,7 @@ impl DepthJob {
         build_report(
             &self.scheme,
             self.info,
+            self.closed,
             self.mode,
             self.k0,
             &self.eps,
@@ -334,6 +368,7 @@ impl DepthJob {
 fn build_report(
     scheme: &crate::scheme::Scheme,
     info: SchemeInfo,
+    closed: Closure,
     mode: Mode,
     k0: usize,
     eps: &[(String, BigRational)],
@@ -428,6 +463,7 @@ fn build_report(
         mode,
         rounding: (mode == Mode::Paper).then_some(rounding),
         surface,
+        closed,
         scheme: info,
         k_counts: match mode {
             Mode::Paper => "blocks of k0 steps".into(),

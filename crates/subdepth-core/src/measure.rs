@@ -143,10 +143,14 @@ fn weights<T: Coord>(
     sh: usize,
     n: usize,
     closed: bool,
-    fracs: &[(T, T)],
+    fracs: &Fracs<T>,
 ) -> Option<Vec<(usize, T)>> {
-    let i = big >> sh;
-    let m = big & ((1usize << sh) - 1);
+    // In u64 (also on 32-bit targets), with `sh ≤ MAX_LEVELS = 64`.
+    let (i, m) = if sh >= 64 {
+        (0usize, big as u64)
+    } else {
+        ((big as u64 >> sh) as usize, big as u64 & ((1u64 << sh) - 1))
+    };
     if m == 0 {
         let i = if closed { i % n } else { i };
         return (i < n).then(|| vec![(i, T::one())]);
@@ -159,20 +163,42 @@ fn weights<T: Coord>(
         }
         (i, i + 1)
     };
-    let (x, one_minus_x) = &fracs[m];
-    Some(vec![(i0, one_minus_x.clone()), (i1, x.clone())])
+    let (x, one_minus_x) = fracs.get(m);
+    Some(vec![(i0, one_minus_x), (i1, x)])
 }
 
-/// `(m / 2^sh, 1 − m / 2^sh)` for `m = 0..2^sh`, built by exact dyadic steps.
-fn frac_table<T: Coord>(sh: usize) -> Vec<(T, T)> {
-    let step = T::from_rational(&BigRational::new(BigInt::from(1), BigInt::from(1u64) << sh));
-    let mut x = T::zero();
-    let mut out = Vec::with_capacity(1 << sh);
-    for _ in 0..(1usize << sh) {
-        out.push((x.clone(), T::one() - x.clone()));
-        x = x + step.clone();
+/// `(m / 2^sh, 1 − m / 2^sh)`: a table for `m = 0..2^sh` built by exact dyadic steps when
+/// `2^sh` is small, else computed on demand (an open polygon may stay short for many levels).
+struct Fracs<T> {
+    sh: usize,
+    table: Vec<(T, T)>,
+}
+
+/// The largest `sh` whose fractions are tabulated.
+const FRAC_TABLE_SHIFT: usize = 16;
+
+impl<T: Coord> Fracs<T> {
+    fn new(sh: usize) -> Self {
+        let mut table = Vec::new();
+        if sh <= FRAC_TABLE_SHIFT {
+            let step = T::from_rational(&BigRational::new(BigInt::from(1), BigInt::from(1u64) << sh));
+            let mut x = T::zero();
+            table.reserve(1 << sh);
+            for _ in 0..(1usize << sh) {
+                table.push((x.clone(), T::one() - x.clone()));
+                x = x + step.clone();
+            }
+        }
+        Fracs { sh, table }
     }
-    out
+    fn get(&self, m: u64) -> (T, T) {
+        if let Some(v) = self.table.get(m as usize) {
+            return v.clone();
+        }
+        let x = BigRational::new(BigInt::from(m), BigInt::from(1u32) << self.sh);
+        let one_minus = BigRational::one() - &x;
+        (T::from_rational(&x), T::from_rational(&one_minus))
+    }
 }
 
 fn max_dist_to<'a, T: Coord + 'a>(target: &[T], terms: impl Iterator<Item = (T, &'a [T])>) -> T {
@@ -195,7 +221,7 @@ fn max_dist_to<'a, T: Coord + 'a>(target: &[T], terms: impl Iterator<Item = (T, 
 /// `‖F^{fine} − F^{coarse}‖∞` at the fine vertices, fine = coarse refined `sh` levels.
 fn curve_distance<T: Coord>(coarse: &Polygon<T>, fine: &Polygon<T>, sh: usize) -> T {
     let n = coarse.points.len();
-    let fracs = frac_table::<T>(sh);
+    let fracs = Fracs::<T>::new(sh);
     let mut best = T::zero();
     for (big, p) in fine.points.iter().enumerate() {
         if let Some(w) = weights::<T>(big, sh, n, coarse.closed, &fracs) {
@@ -212,14 +238,15 @@ fn curve_distance<T: Coord>(coarse: &Polygon<T>, fine: &Polygon<T>, sh: usize) -
 }
 
 fn grid_distance<T: Coord>(coarse: &Grid<T>, fine: &Grid<T>, sh: usize) -> T {
-    let fracs = frac_table::<T>(sh);
+    let fracs = Fracs::<T>::new(sh);
+    let (wrap_i, wrap_j) = (coarse.closed.wraps_i(), coarse.closed.wraps_j());
     let mut best = T::zero();
     for bi in 0..fine.rows {
-        let Some(wi) = weights::<T>(bi, sh, coarse.rows, coarse.closed, &fracs) else {
+        let Some(wi) = weights::<T>(bi, sh, coarse.rows, wrap_i, &fracs) else {
             continue;
         };
         for bj in 0..fine.cols {
-            let Some(wj) = weights::<T>(bj, sh, coarse.cols, coarse.closed, &fracs) else {
+            let Some(wj) = weights::<T>(bj, sh, coarse.cols, wrap_j, &fracs) else {
                 continue;
             };
             let terms = wi.iter().flat_map(|(i, x)| {
@@ -357,7 +384,8 @@ pub fn measure_surface<T: Coord>(s: &Scheme, levels: &[Grid<T>]) -> Measurements
     let g = T::from_rational(&gamma(s));
     let a = T::from_rational(&rule_norm(s));
     let deepest = levels.len() - 1;
-    let closed = levels[0].closed;
+    // The lower end needs the whole limit surface's domain: both directions periodic.
+    let closed = levels[0].closed == crate::polygon::Closure::Both;
     let rows = levels
         .iter()
         .enumerate()
@@ -448,7 +476,7 @@ pub fn measure_f64(
 }
 
 /// Eq. (5) in `f64` and measured: the surface twin of [`measure_f64`] (`points` row-major,
-/// `rows × cols` nodes).
+/// `rows × cols` nodes; `closed` a [`crate::polygon::Closure`] or a `bool` for both directions).
 ///
 /// ```
 /// use subdepth_core::{presets::preset, measure::measure_grid_f64};
@@ -463,7 +491,7 @@ pub fn measure_grid_f64(
     rows: usize,
     cols: usize,
     points: &[Vec<f64>],
-    closed: bool,
+    closed: impl Into<crate::polygon::Closure>,
     levels: usize,
 ) -> Result<Measurements<f64>, crate::refine::RefineError> {
     let g = Grid::new(rows, cols, points.to_vec(), closed)?;

@@ -28,6 +28,17 @@
 //!   Commands that take a curve ([`parse_curve`]) refuse a file with several blocks and name the
 //!   line where the second one starts, rather than silently joining the rows.
 //! - Errors name the line and column (both 1-based).
+//!
+//! # Closed grids
+//!
+//! In a grid file, row `i` is the `i`-th block and `p_{i,j}` the `j`-th point of that block.
+//! Which directions wrap around is a [`Closure`]: `rows` closes every **row** (each block is a
+//! closed curve: `j` wraps, `p_{i,n−1} → p_{i,0}`), `cols` closes every **column** (the last
+//! block is followed by the first: `i` wraps, `p_{m−1,j} → p_{0,j}`), `both` makes a torus. A
+//! cylinder whose blocks are rings is `rows`; one whose blocks are the generating lines is
+//! `cols`. β1, β2, β3 of Theorem 4 then include the wrap-around edges of every closed direction
+//! ([`grid_betas`]), and refinement is periodic in exactly those directions
+//! ([`crate::refine::Grid`]).
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -108,6 +119,117 @@ pub enum Norm {
     Max,
     /// `sqrt(Σ x_c²)`, as a rational upper bound within a relative `2^-64`.
     Euclidean,
+}
+
+/// Which directions of a grid are closed (periodic), or whether a curve is (module docs,
+/// *Closed grids*): `i` is the row index (the block of the polygon file), `j` the index within
+/// a row.
+///
+/// `From<bool>`: `true` is [`Closure::Both`] (a closed curve; a grid closed in both directions),
+/// `false` is [`Closure::None`]. In JSON a closure is written and read as `true`/`false` (for
+/// `both`/`none`) or one of the strings `"none"`, `"rows"`, `"cols"`, `"both"`.
+///
+/// ```
+/// use subdepth_core::polygon::Closure;
+/// let c: Closure = "rows".parse().unwrap();
+/// assert!(c.wraps_j() && !c.wraps_i());
+/// assert_eq!(Closure::from(true), Closure::Both);
+/// assert!("ring".parse::<Closure>().unwrap_err().contains("rows, cols, both or none"));
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Closure {
+    /// Open in both directions (an open curve).
+    #[default]
+    None,
+    /// Every row closed: `j` wraps (`p_{i,n−1} → p_{i,0}`).
+    Rows,
+    /// Every column closed: `i` wraps (`p_{m−1,j} → p_{0,j}`).
+    Cols,
+    /// Closed in both directions (a torus; a closed curve).
+    Both,
+}
+
+impl Closure {
+    /// Whether the row index `i` wraps (columns are closed): Δ¹ and Δ³ gain wrap edges.
+    pub fn wraps_i(self) -> bool {
+        matches!(self, Closure::Cols | Closure::Both)
+    }
+    /// Whether the index `j` within a row wraps (rows are closed): Δ² gains wrap edges.
+    pub fn wraps_j(self) -> bool {
+        matches!(self, Closure::Rows | Closure::Both)
+    }
+    /// From the two directions: `i` wraps, `j` wraps.
+    pub fn from_wraps(wrap_i: bool, wrap_j: bool) -> Self {
+        match (wrap_i, wrap_j) {
+            (false, false) => Closure::None,
+            (false, true) => Closure::Rows,
+            (true, false) => Closure::Cols,
+            (true, true) => Closure::Both,
+        }
+    }
+    /// `"none"`, `"rows"`, `"cols"` or `"both"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Closure::None => "none",
+            Closure::Rows => "rows",
+            Closure::Cols => "cols",
+            Closure::Both => "both",
+        }
+    }
+}
+
+impl From<bool> for Closure {
+    fn from(closed: bool) -> Self {
+        if closed { Closure::Both } else { Closure::None }
+    }
+}
+
+impl std::fmt::Display for Closure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::str::FromStr for Closure {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "none" | "false" => Ok(Closure::None),
+            "rows" => Ok(Closure::Rows),
+            "cols" => Ok(Closure::Cols),
+            "both" | "true" => Ok(Closure::Both),
+            other => Err(format!(
+                "closed: '{other}' is not one of rows, cols, both or none (rows closes every row, i.e. every block of the grid; cols closes every column, i.e. the last block joins the first)"
+            )),
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for Closure {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Closure::None => s.serialize_bool(false),
+            Closure::Both => s.serialize_bool(true),
+            c => s.serialize_str(c.as_str()),
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for Closure {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(serde::Deserialize)]
+        #[serde(untagged)]
+        enum Repr {
+            Bool(bool),
+            Text(String),
+        }
+        match Repr::deserialize(d)? {
+            Repr::Bool(b) => Ok(b.into()),
+            Repr::Text(t) => t.parse().map_err(serde::de::Error::custom),
+        }
+    }
 }
 
 /// A parsed polygon file: a curve's points, or a surface's grid (rows of points).
@@ -366,20 +488,26 @@ pub(crate) fn max_edge<P, T: PartialOrd + Zero>(
 }
 
 /// The three edge maxima of Theorem 4 on a `rows × cols` grid (node `(i, j)` is `at(i, j)`),
-/// wrapping in both directions when `closed`: `max dist(p_{i,j}, p_{i+1,j})`,
+/// wrapping in `i` and/or `j` as `closed` says: `max dist(p_{i,j}, p_{i+1,j})`,
 /// `max dist(p_{i,j}, p_{i,j+1})` and, as printed, `max dist(p_{i,j+1}, p_{i+1,j+1})`. The β1,
 /// β2, β3 of [`grid_betas`] and [`crate::refine::Grid::diff_norms`] at every level.
 pub(crate) fn max_grid_edges<'a, P: ?Sized + 'a, T: PartialOrd + Zero>(
     rows: usize,
     cols: usize,
-    closed: bool,
+    closed: Closure,
     at: impl Fn(usize, usize) -> &'a P,
     dist: impl Fn(&P, &P) -> T,
 ) -> [T; 3] {
-    let (ri, cj) = if closed {
-        (rows, cols)
+    // Differences exist for i < ri (p_{i+1,j} exists) and j < cj (p_{i,j+1} exists).
+    let ri = if closed.wraps_i() {
+        rows
     } else {
-        (rows.saturating_sub(1), cols.saturating_sub(1))
+        rows.saturating_sub(1)
+    };
+    let cj = if closed.wraps_j() {
+        cols
+    } else {
+        cols.saturating_sub(1)
     };
     let mut out = [T::zero(), T::zero(), T::zero()];
     let mut upd = |k: usize, d: T| {
@@ -430,13 +558,28 @@ fn check_dims<'a>(mut pts: impl Iterator<Item = &'a Point>) -> Result<(), Polygo
 /// `Δ^1 = p_{i+1,j} − p_{i,j}`, `Δ^2 = p_{i,j+1} − p_{i,j}` and, as printed,
 /// `Δ^3 = p_{i+1,j+1} − p_{i,j+1}`. Returns `[β1, β2, β3]`.
 ///
+/// Every closed direction ([`Closure`]) adds its wrap-around edges: with `i` wrapping, `Δ^1` and
+/// `Δ^3` also take `i = rows − 1` (`p_{0,j} − p_{rows−1,j}`); with `j` wrapping, `Δ^2` also takes
+/// `j = cols − 1` and `Δ^3` reads column `0` as column `cols`.
+///
 /// ```
-/// use subdepth_core::polygon::{parse_polygon, grid_betas, Norm, PolygonData};
+/// use subdepth_core::polygon::{parse_polygon, grid_betas, Closure, Norm, PolygonData};
 /// let PolygonData::Grid(g) = parse_polygon("0 0 0\n0 1 0\n\n1 0 0\n1 1 3").unwrap() else { panic!() };
-/// let b = grid_betas(&g, Norm::Max).unwrap();
+/// let b = grid_betas(&g, Closure::None, Norm::Max).unwrap();
 /// assert_eq!([b[0].to_string(), b[1].to_string(), b[2].to_string()], ["3", "3", "3"]);
+/// // Three rows of two equal points at heights 0, 1, 5: the wrap edge 5 → 0 is the largest.
+/// let PolygonData::Grid(g) = parse_polygon("0\n0\n\n1\n1\n\n5\n5").unwrap() else { panic!() };
+/// let s = |b: [_; 3]| b.map(|x: num_rational::BigRational| x.to_string());
+/// assert_eq!(s(grid_betas(&g, Closure::None, Norm::Max).unwrap()), ["4", "0", "4"]);
+/// assert_eq!(s(grid_betas(&g, Closure::Rows, Norm::Max).unwrap()), ["4", "0", "4"]);
+/// assert_eq!(s(grid_betas(&g, Closure::Cols, Norm::Max).unwrap()), ["5", "0", "5"]);
+/// assert_eq!(s(grid_betas(&g, Closure::Both, Norm::Max).unwrap()), ["5", "0", "5"]);
 /// ```
-pub fn grid_betas(grid: &[Vec<Point>], n: Norm) -> Result<[BigRational; 3], PolygonError> {
+pub fn grid_betas(
+    grid: &[Vec<Point>],
+    closed: Closure,
+    n: Norm,
+) -> Result<[BigRational; 3], PolygonError> {
     if grid.is_empty() || grid[0].is_empty() {
         return Err(PolygonError::Empty);
     }
@@ -459,7 +602,7 @@ pub fn grid_betas(grid: &[Vec<Point>], n: Norm) -> Result<[BigRational; 3], Poly
     Ok(max_grid_edges(
         grid.len(),
         grid[0].len(),
-        false,
+        closed,
         |i, j| &grid[i][j],
         |a, b| diff_norm(a, b, n),
     ))

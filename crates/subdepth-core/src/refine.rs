@@ -13,7 +13,10 @@
 //!   level are lost at the right end, and the parameter domain of level `k` is
 //!   `[0, (n_k − 1) / 2^k]` (nested for `t ≥ 1`).
 //!
-//! Grids (eq. 5) use the same conventions in each direction: `f^k_{i,j}` at `(i, j) / 2^k`.
+//! Grids (eq. 5) use the same conventions in each direction: `f^k_{i,j}` at `(i, j) / 2^k`,
+//! each direction closed or open on its own ([`Closure`]: a torus, a cylinder either way, or an
+//! open patch). Eq. (5) is the same local rule in every case; a closed direction takes its
+//! indices mod its length.
 //!
 //! # Norms
 //!
@@ -22,8 +25,11 @@
 //!
 //! # Size
 //!
-//! Every request is refused (with [`RefineError::TooManyPoints`]) before any work if a level
-//! would hold more than [`MAX_POINTS`] points (grid nodes count as points).
+//! Every request is refused before any work if a level would hold more than [`MAX_POINTS`]
+//! points (grid nodes count as points; [`RefineError::TooManyPoints`]), if all levels together
+//! would hold more than [`MAX_TOTAL_POINTS`] ([`RefineError::TooMuchOutput`]), or if more than
+//! [`MAX_LEVELS`] levels are asked for ([`RefineError::TooManyLevels`]; an open polygon of
+//! `2t` points keeps `2t` points forever, so the point caps alone do not bound the work).
 
 use std::fmt::Debug;
 
@@ -32,11 +38,19 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
 use crate::exact::{Exact, to_f64};
-use crate::polygon::{max_edge, max_grid_edges};
+use crate::polygon::{Closure, max_edge, max_grid_edges};
 use crate::scheme::Scheme;
 
 /// The largest number of points (or grid nodes) one level may hold: `2^20`.
 pub const MAX_POINTS: usize = 1 << 20;
+
+/// The largest number of points (or grid nodes) all levels of one refinement may hold
+/// together: `2^21` (a closed polygon at the per-level cap fits).
+pub const MAX_TOTAL_POINTS: usize = 1 << 21;
+
+/// The most refinement steps one request may ask for: 64 (a closed polygon reaches
+/// [`MAX_POINTS`] after at most 20; only open polygons that stop growing get further).
+pub const MAX_LEVELS: usize = 64;
 
 /// A number the refinement runs on: exact [`BigRational`] or `f64` (for drawing).
 ///
@@ -212,6 +226,26 @@ pub enum RefineError {
         /// `t + 1`.
         needed: usize,
     },
+    /// All levels together would exceed [`MAX_TOTAL_POINTS`].
+    #[error(
+        "levels 0..={levels} would hold {points} points in all, above the cap of {cap} (2^21): ask for fewer levels or a smaller polygon"
+    )]
+    TooMuchOutput {
+        /// The last level asked for.
+        levels: usize,
+        /// Points of levels `0..=levels` together (saturating).
+        points: usize,
+        /// [`MAX_TOTAL_POINTS`].
+        cap: usize,
+    },
+    /// More than [`MAX_LEVELS`] levels.
+    #[error("{levels} levels asked for, above the cap of {cap}: ask for at most {cap}")]
+    TooManyLevels {
+        /// Levels asked for.
+        levels: usize,
+        /// [`MAX_LEVELS`].
+        cap: usize,
+    },
     /// A grid whose row count times column count does not match its data.
     #[error("a grid of {rows} x {cols} nodes needs {expected} points, got {got}")]
     GridShape {
@@ -289,6 +323,12 @@ fn level_counts(
     closed: bool,
     levels: usize,
 ) -> Result<Vec<usize>, RefineError> {
+    if levels > MAX_LEVELS {
+        return Err(RefineError::TooManyLevels {
+            levels,
+            cap: MAX_LEVELS,
+        });
+    }
     let mut counts = vec![n0];
     let mut n = n0;
     for level in 1..=levels {
@@ -308,6 +348,19 @@ fn level_counts(
         counts.push(n);
     }
     Ok(counts)
+}
+
+/// Refuses a refinement whose levels together exceed [`MAX_TOTAL_POINTS`].
+fn check_total(levels: usize, counts: impl Iterator<Item = usize>) -> Result<(), RefineError> {
+    let points = counts.fold(0usize, usize::saturating_add);
+    if points > MAX_TOTAL_POINTS {
+        return Err(RefineError::TooMuchOutput {
+            levels,
+            points,
+            cap: MAX_TOTAL_POINTS,
+        });
+    }
+    Ok(())
 }
 
 /// One application of rule (1) along a sequence of `n` points given by `get(i)`.
@@ -386,8 +439,17 @@ pub fn refine_step<T: Coord>(s: &Scheme, p: &Polygon<T>) -> Result<Polygon<T>, R
 
 /// Eq. (1), `levels` steps: the polygons of levels `0..=levels` (level 0 is `p` itself).
 ///
-/// Refused before any work if a level would exceed [`MAX_POINTS`] or an open polygon runs out of
-/// points.
+/// Refused before any work if a level would exceed [`MAX_POINTS`], all levels together
+/// [`MAX_TOTAL_POINTS`], `levels` [`MAX_LEVELS`], or an open polygon runs out of points.
+///
+/// ```
+/// use subdepth_core::{presets::preset, refine::{Polygon, refine}};
+/// let chaikin = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// // Two points of an open polygon stay two points at every level: the level cap answers.
+/// let p = Polygon::new(vec![vec![0.0], vec![1.0]], false).unwrap();
+/// let err = refine(&chaikin, &p, 1_000_000).unwrap_err();
+/// assert!(err.to_string().contains("above the cap of 64"), "{err}");
+/// ```
 ///
 /// ```
 /// use subdepth_core::{presets::preset, refine::{Polygon, refine}};
@@ -404,7 +466,8 @@ pub fn refine<T: Coord>(
     levels: usize,
 ) -> Result<Vec<Polygon<T>>, RefineError> {
     check_points(&p.points)?;
-    level_counts(p.points.len(), 1, s.t(), p.closed, levels)?;
+    let counts = level_counts(p.points.len(), 1, s.t(), p.closed, levels)?;
+    check_total(levels, counts.iter().copied())?;
     Ok(T::refine_levels(s, p, levels))
 }
 
@@ -433,7 +496,7 @@ pub fn refine_f64(
         return Vec::new();
     };
     // The deepest level that fits.
-    let mut l = levels;
+    let mut l = levels.min(MAX_LEVELS);
     loop {
         match refine(scheme, &p, l) {
             Ok(v) => return v.into_iter().map(|q| q.points).collect(),
@@ -467,18 +530,21 @@ pub struct Grid<T> {
     pub cols: usize,
     /// The nodes, row-major.
     pub points: Vec<Vec<T>>,
-    /// Periodic in both directions (a torus) or open in both.
-    pub closed: bool,
+    /// Which directions are periodic: [`Closure::wraps_i`] for the first (`i`, rows of the
+    /// polygon file), [`Closure::wraps_j`] for the second (`j`, within a row).
+    pub closed: Closure,
 }
 
 impl<T: Coord> Grid<T> {
     /// A grid, checking its shape and that every node has the same positive dimension.
+    /// `closed` is a [`Closure`] or a `bool` (`true`: both directions, `false`: neither).
     pub fn new(
         rows: usize,
         cols: usize,
         points: Vec<Vec<T>>,
-        closed: bool,
+        closed: impl Into<Closure>,
     ) -> Result<Self, RefineError> {
+        let closed = closed.into();
         if rows.checked_mul(cols) != Some(points.len()) {
             return Err(RefineError::GridShape {
                 rows,
@@ -503,7 +569,7 @@ impl<T: Coord> Grid<T> {
 
     /// The differences of Theorem 4, `[‖Δ^1‖∞, ‖Δ^2‖∞, ‖Δ^3‖∞]`:
     /// `Δ^1_{i,j} = f_{i+1,j} − f_{i,j}`, `Δ^2_{i,j} = f_{i,j+1} − f_{i,j}`,
-    /// `Δ^3_{i,j} = f_{i+1,j+1} − f_{i,j+1}` (wrapping when closed).
+    /// `Δ^3_{i,j} = f_{i+1,j+1} − f_{i,j+1}` (wrapping in each closed direction).
     pub fn diff_norms(&self) -> [T; 3] {
         max_grid_edges(
             self.rows,
@@ -515,7 +581,8 @@ impl<T: Coord> Grid<T> {
     }
 }
 
-/// Eq. (5), `levels` steps: the grids of levels `0..=levels`.
+/// Eq. (5), `levels` steps: the grids of levels `0..=levels`, periodic in the directions
+/// `g.closed` names and open (losing `t` nodes per level at the far end) in the others.
 ///
 /// Eq. (5) is `f^{k+1}_{2i+e1, 2j+e2} = Σ_p Σ_q a_{e1,p} a_{e2,q} f^k_{i+p, j+q}`; its double
 /// sum factorises, so each step applies rule (1) along `i` (for every `j`) and then along `j`:
@@ -528,6 +595,10 @@ impl<T: Coord> Grid<T> {
 /// let l = refine_grid(&s, &g, 1).unwrap();
 /// assert_eq!((l[1].rows, l[1].cols), (2, 2));
 /// assert_eq!(l[1].at(0, 0), [0.25]); // (3/4, 1/4) ⊗ (3/4, 1/4) picks 1/16 of 4
+/// // A cylinder: rows closed (j wraps), columns open.
+/// let c = Grid::new(2, 3, vec![vec![1.0]; 6], subdepth_core::polygon::Closure::Rows).unwrap();
+/// let l = refine_grid(&s, &c, 2).unwrap();
+/// assert_eq!((l[2].rows, l[2].cols), (2, 12));
 /// ```
 pub fn refine_grid<T: Coord>(
     s: &Scheme,
@@ -536,8 +607,10 @@ pub fn refine_grid<T: Coord>(
 ) -> Result<Vec<Grid<T>>, RefineError> {
     let dim = check_points(&g.points)?;
     let t = s.t();
-    let rows = level_counts(g.rows, 1, t, g.closed, levels)?;
-    let cols = level_counts(g.cols, 1, t, g.closed, levels)?;
+    let (wrap_i, wrap_j) = (g.closed.wraps_i(), g.closed.wraps_j());
+    let rows = level_counts(g.rows, 1, t, wrap_i, levels)?;
+    let cols = level_counts(g.cols, 1, t, wrap_j, levels)?;
+    check_total(levels, rows.iter().zip(&cols).map(|(r, c)| r.saturating_mul(*c)))?;
     for (level, (r, c)) in rows.iter().zip(&cols).enumerate() {
         let total = r.saturating_mul(*c);
         if total > MAX_POINTS {
@@ -556,13 +629,13 @@ pub fn refine_grid<T: Coord>(
         // Along i, column by column: half[j][i2].
         let mut half: Vec<Vec<Vec<T>>> = Vec::with_capacity(c);
         for j in 0..c {
-            half.push(refine_seq(&rules, r, g.closed, dim, |i| cur.at(i, j)));
+            half.push(refine_seq(&rules, r, wrap_i, dim, |i| cur.at(i, j)));
         }
         let r2 = half.first().map_or(0, Vec::len);
         // Along j, row by row.
         let half = &half;
         let points: Vec<Vec<T>> = (0..r2)
-            .flat_map(|i| refine_seq(&rules, c, g.closed, dim, move |j| &half[j][i]))
+            .flat_map(|i| refine_seq(&rules, c, wrap_j, dim, move |j| &half[j][i]))
             .collect();
         let c2 = points.len() / r2.max(1);
         out.push(Grid {

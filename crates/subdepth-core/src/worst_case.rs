@@ -193,7 +193,7 @@ impl WorstField {
             rows: self.g.len(),
             cols: self.v.values.len(),
             points,
-            closed: true,
+            closed: crate::polygon::Closure::Both,
         }
     }
 

@@ -3,7 +3,7 @@
 use num_rational::BigRational;
 use proptest::prelude::*;
 use subdepth_core::polygon::{
-    Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
+    Closure, Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
     sqrt_upper, write_polygon,
 };
 
@@ -32,7 +32,7 @@ fn grids_need_equal_rows() {
         panic!("a grid")
     };
     assert_eq!(g.len(), 2);
-    let b = grid_betas(&g, Norm::Max).unwrap();
+    let b = grid_betas(&g, Closure::None, Norm::Max).unwrap();
     assert_eq!(b[0], q(2, 1)); // 4 − 2 across rows
     assert_eq!(b[1], q(3, 1)); // 4 − 1 within row 2
     assert_eq!(b[2], q(2, 1));
@@ -143,7 +143,7 @@ proptest! {
 }
 
 /// β of a file and `‖Δf^0‖∞` of the refinement engine are one computation: they agree exactly,
-/// open and closed, for curves and (open) grids.
+/// open and closed, for curves and grids (every closure).
 #[test]
 fn beta_is_the_refinement_engines_level_0_difference_norm() {
     use subdepth_core::refine::{Grid, Polygon};
@@ -155,6 +155,9 @@ fn beta_is_the_refinement_engines_level_0_difference_norm() {
         assert_eq!(curve_beta(&pts, closed, Norm::Max).unwrap(), p.diff_norm());
     }
     let rows: Vec<Vec<Vec<BigRational>>> = pts.chunks(3).take(2).map(<[_]>::to_vec).collect();
-    let g = Grid::new(2, 3, rows.iter().flatten().cloned().collect(), false).unwrap();
-    assert_eq!(grid_betas(&rows, Norm::Max).unwrap(), g.diff_norms());
+    for c in [Closure::None, Closure::Rows, Closure::Cols, Closure::Both] {
+        let g = Grid::new(2, 3, rows.iter().flatten().cloned().collect(), c).unwrap();
+        assert_eq!(g.closed, c);
+        assert_eq!(grid_betas(&rows, c, Norm::Max).unwrap(), g.diff_norms());
+    }
 }
