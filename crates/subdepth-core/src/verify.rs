@@ -10,11 +10,25 @@
 //! [`check_depth`] reads the paper's depth (Theorem 3) for a given `β` and `ε` as refinement
 //! steps and as blocks of `k0` steps, computes a sound depth, and measures the distance to the
 //! limit of the worst-case polygon (scaled to `‖Δf^0‖∞ = β`) at each of those levels.
+//! [`check_surface_depth`] does the same for surfaces (Theorem 6 with `β1 = β2 = β3 = β`) on
+//! the rank-one worst-case field `λ g_i v_j`, scaled so that its largest difference is `β`.
+//!
+//! # Measuring a rank-one field
+//!
+//! Eq. (5) on `f_{i,j} = g_i v_j` (both closed) gives `f^k = g^k ⊗ v^k` with `g^k`, `v^k` the
+//! curves refined by rule (1), and the bilinear `F^k(x, y) = G^k(x) V^k(y)`. At the level-`L`
+//! vertices `(x_a, y_b)`, `F^L − F^n = G^L_a V^L_b − G^n(x_a) V^n(y_b)`; for each `a` its
+//! largest absolute value over `b` is attained at a vertex of the convex hull of the points
+//! `(V^L_b, V^n(y_b))` (a linear function of the point), so `‖F^L − F^n‖∞` costs
+//! `O(N log N + N H)` for `N` points per factor and `H` hull vertices instead of `N²`. The tail
+//! beyond `L` is [`sound_surface_factor`] at `‖Δ^1 f^L‖ = ‖Δg^L‖ ‖v^L‖`,
+//! `‖Δ^2 f^L‖ = ‖g^L‖ ‖Δv^L‖`, times `Σ_j s_j` of the sound `F_j G_j`.
 
+use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{Signed, Zero};
+use num_traits::{One, Signed, Zero};
 
-use crate::bounds::gamma;
+use crate::bounds::{SurfaceCoefficients, gamma, sound_surface_factor};
 use crate::constants::{ConstantsError, Mode, check_k0, curve_constants, surface_constants};
 use crate::depth::{DepthError, Rounding, SoundTail, paper_depth};
 use crate::exact::Exact;
@@ -306,18 +320,24 @@ pub fn verify(
 ) -> Result<VerifyReport, VerifyError> {
     check_k0(k_max)?;
     let curve = verify_curves(s, k_max)?;
-    let surface = if surface {
+    let surfaces = if surface {
         verify_surfaces(s, k_max)?
     } else {
         Vec::new()
     };
     let depth = match beta_eps {
-        Some((b, e)) => Some(check_depth_capped(s, k_max, b, e, depth_points)?),
+        Some((b, e)) => {
+            let mut d = check_depth_capped(s, k_max, b, e, depth_points)?;
+            if surface {
+                d.surface = check_surface_depth(s, k_max, b, e, depth_points)?;
+            }
+            Some(d)
+        }
         None => None,
     };
     Ok(VerifyReport {
         curve,
-        surface,
+        surface: surfaces,
         depth,
     })
 }
@@ -426,7 +446,7 @@ pub struct DepthRow {
     pub sound: Option<DepthReading>,
 }
 
-/// The depth check (curves) for `k0 = 1..=k_max`.
+/// The depth check for `k0 = 1..=k_max`: curves, and surfaces when asked.
 #[derive(Clone, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct DepthCheck {
@@ -436,8 +456,13 @@ pub struct DepthCheck {
     pub eps: Exact,
     /// Theorem 1's `γ`.
     pub gamma: Exact,
-    /// One row per `k0`.
+    /// One row per `k0` (curves).
     pub rows: Vec<DepthRow>,
+    /// Surfaces (with `surface`; else empty): one row per `k0`, Theorem 6's depth with
+    /// `ψ = (η + τ + ξ) β` and Table 7's shared-`j` constant, and the sound depth with the sound
+    /// surface factor at `β1 = β2 = β`, measured on the rank-one worst-case field whose largest
+    /// difference is `β` ([`check_surface_depth`]).
+    pub surface: Vec<DepthRow>,
 }
 
 fn measure_reading(
@@ -565,7 +590,258 @@ pub fn check_depth_capped(
         eps: Exact(eps.clone()),
         gamma: Exact(g),
         rows,
+        surface: Vec::new(),
     })
+}
+
+/// The rank-one worst-case field of one `k0` as two closed curves, scaled by `λ` so that
+/// `max(‖Δ^1 f‖, ‖Δ^2 f‖, ‖Δ^3 f‖) = β` (`f = λ g ⊗ v`; `Δ^3` is `Δ^1` shifted).
+fn scaled_field(
+    s: &Scheme,
+    k0: usize,
+    beta: &BigRational,
+) -> Result<(Polygon<BigRational>, Polygon<BigRational>), VerifyError> {
+    let w = worst_field(s, k0)?;
+    let err = |source| VerifyError::Refine { k0, source };
+    let g = Polygon::new(w.g.iter().map(|x| vec![x.clone()]).collect(), true).map_err(err)?;
+    let v = Polygon::new(w.v.values.iter().map(|x| vec![x.clone()]).collect(), true)
+        .map_err(err)?;
+    let d1 = g.diff_norm() * sup(&v);
+    let d2 = sup(&g) * v.diff_norm();
+    let big = d1.max(d2);
+    let lambda = if big.is_zero() {
+        BigRational::zero()
+    } else {
+        beta / big
+    };
+    Ok((scaled(&g, &lambda), v))
+}
+
+/// `‖p‖∞` of a polygon's points.
+fn sup(p: &Polygon<BigRational>) -> BigRational {
+    p.points
+        .iter()
+        .flatten()
+        .map(|x| x.abs())
+        .max()
+        .unwrap_or_else(BigRational::zero)
+}
+
+/// A scalar polygon's values as integer numerators over one common denominator.
+fn numerators(p: &Polygon<BigRational>) -> (Vec<BigInt>, BigInt) {
+    use num_integer::Integer;
+    let den = p
+        .points
+        .iter()
+        .fold(BigInt::one(), |l, x| l.lcm(x[0].denom()));
+    let nums = p
+        .points
+        .iter()
+        .map(|x| x[0].numer() * (&den / x[0].denom()))
+        .collect();
+    (nums, den)
+}
+
+/// The level-`n` closed polygon with numerators `c` read at the level-`n + sh` vertices:
+/// numerators over `den · 2^sh`.
+fn upsampled(c: &[BigInt], sh: usize) -> Vec<BigInt> {
+    let n = c.len();
+    let w = 1u64 << sh;
+    let mut out = Vec::with_capacity(n << sh);
+    for i in 0..n {
+        let (a, b) = (&c[i], &c[(i + 1) % n]);
+        for r in 0..w {
+            out.push(a * BigInt::from(w - r) + b * BigInt::from(r));
+        }
+    }
+    out
+}
+
+/// The vertices of the convex hull of `pts` (Andrew's monotone chain, exact).
+fn hull(mut pts: Vec<(BigInt, BigInt)>) -> Vec<(BigInt, BigInt)> {
+    pts.sort();
+    pts.dedup();
+    if pts.len() <= 2 {
+        return pts;
+    }
+    let cross = |o: &(BigInt, BigInt), a: &(BigInt, BigInt), b: &(BigInt, BigInt)| {
+        (&a.0 - &o.0) * (&b.1 - &o.1) - (&a.1 - &o.1) * (&b.0 - &o.0)
+    };
+    let chain = |it: &mut dyn Iterator<Item = &(BigInt, BigInt)>| {
+        let mut h: Vec<(BigInt, BigInt)> = Vec::new();
+        for p in it {
+            while h.len() >= 2 && !cross(&h[h.len() - 2], &h[h.len() - 1], p).is_positive() {
+                h.pop();
+            }
+            h.push(p.clone());
+        }
+        h.pop();
+        h
+    };
+    let mut lower = chain(&mut pts.iter());
+    let upper = chain(&mut pts.iter().rev());
+    lower.extend(upper);
+    lower
+}
+
+/// `‖F^L − F^n‖∞` at the level-`L` vertices for the rank-one `F^k = G^k ⊗ V^k` (module docs),
+/// exactly, in integers over one denominator.
+fn rank_one_distance(
+    gn: &Polygon<BigRational>,
+    gl: &Polygon<BigRational>,
+    vn: &Polygon<BigRational>,
+    vl: &Polygon<BigRational>,
+    sh: usize,
+) -> BigRational {
+    let (gn, dgn) = numerators(gn);
+    let (gl, dgl) = numerators(gl);
+    let (vn, dvn) = numerators(vn);
+    let (vl, dvl) = numerators(vl);
+    // G^L_a V^L_b − G^n(x_a) V^n(y_b) = (A P X − B Q Y) / (dgl dvl X), X = dgn dvn 4^sh.
+    let x: BigInt = (&dgn * &dvn) << (2 * sh);
+    let y = &dgl * &dvl;
+    let h = hull(vl.into_iter().zip(upsampled(&vn, sh)).collect());
+    let mut best = BigInt::zero();
+    for (a, b) in gl.iter().zip(upsampled(&gn, sh)) {
+        let (alpha, beta) = (a * &x, b * &y);
+        for (p, q) in &h {
+            let d = (&alpha * p - &beta * q).abs();
+            if d > best {
+                best = d;
+            }
+        }
+    }
+    BigRational::new(best, y * x)
+}
+
+fn measure_surface_reading(
+    s: &Scheme,
+    field: &(Polygon<BigRational>, Polygon<BigRational>),
+    sum: Option<&BigRational>,
+    steps: u64,
+    eps: &BigRational,
+    cap: usize,
+) -> DepthReading {
+    let n0 = field.0.points.len().max(field.1.points.len());
+    let fits = |l: u64| l < 40 && n0.checked_shl(l as u32).is_some_and(|n| n <= cap);
+    let not_measured = DepthReading {
+        steps,
+        deepest: None,
+        error_lower: None,
+        error_upper: None,
+        verdict: "not measured",
+    };
+    let Some(sum) = sum else {
+        return not_measured;
+    };
+    if !fits(steps) {
+        return not_measured;
+    }
+    let mut l = steps;
+    while l < steps + DEPTH_EXTRA_LEVELS && fits(l + 1) {
+        l += 1;
+    }
+    let (Ok(gl), Ok(vl)) = (refine(s, &field.0, l as usize), refine(s, &field.1, l as usize))
+    else {
+        return not_measured;
+    };
+    let (n, l) = (steps as usize, l as usize);
+    let dist = if n == l {
+        BigRational::zero()
+    } else {
+        rank_one_distance(&gl[n], &gl[l], &vl[n], &vl[l], l - n)
+    };
+    let d1 = gl[l].diff_norm() * sup(&vl[l]);
+    let d2 = sup(&gl[l]) * vl[l].diff_norm();
+    let tail = sound_surface_factor(s, &d1, &d2) * sum;
+    let lower = &dist - &tail;
+    let lower = if lower.is_negative() {
+        BigRational::zero()
+    } else {
+        lower
+    };
+    let upper = dist + tail;
+    let verdict = if lower > *eps {
+        "refuted"
+    } else if upper <= *eps {
+        "holds"
+    } else {
+        "inconclusive"
+    };
+    DepthReading {
+        steps,
+        deepest: Some(l),
+        error_lower: Some(Exact(lower)),
+        error_upper: Some(Exact(upper)),
+        verdict,
+    }
+}
+
+/// The surface depth claims for `β1 = β2 = β3 = β` and `ε` against the rank-one worst-case
+/// field of each `k0` (module docs): Theorem 6 with `ψ` and Table 7's shared-`j` constant (the
+/// numbers of `subdepth depth --surface --mode paper`), and the sound depth of
+/// `subdepth depth --surface`, each measured on grids of at most `max_points` points per
+/// factor at the deepest level.
+///
+/// ```
+/// use subdepth_core::{presets::preset, verify::check_surface_depth, expr::parse_value};
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// let (beta, eps) = (parse_value("1/10").unwrap(), parse_value("1/1000").unwrap());
+/// let rows = check_surface_depth(&s, 2, &beta, &eps, 1 << 12).unwrap();
+/// let sound = rows[1].sound.as_ref().unwrap();
+/// assert_ne!(sound.verdict, "refuted");
+/// assert!(sound.error_upper.is_some());
+/// ```
+pub fn check_surface_depth(
+    s: &Scheme,
+    k_max: usize,
+    beta: &BigRational,
+    eps: &BigRational,
+    max_points: usize,
+) -> Result<Vec<DepthRow>, VerifyError> {
+    let cap = max_points.min(crate::refine::MAX_POINTS);
+    if !beta.is_positive() {
+        return Err(VerifyError::NotPositive("beta"));
+    }
+    if !eps.is_positive() {
+        return Err(VerifyError::NotPositive("eps"));
+    }
+    let paper = surface_constants(s, Mode::Paper, k_max)?;
+    let sound: Vec<BigRational> = surface_constants(s, Mode::Sound, k_max)?
+        .into_iter()
+        .map(|c| c.fg.0)
+        .collect();
+    let psi = SurfaceCoefficients::new(s).psi(&[beta.clone(), beta.clone(), beta.clone()]);
+    let factor = sound_surface_factor(s, beta, beta);
+    let tail = SoundTail::new(sound.clone());
+    let sound_depths = tail.depth_table(k_max, &factor, std::slice::from_ref(eps))?;
+    // Σ_j s_j for the tail beyond the deepest level: the best row.
+    let sum = (1..=k_max).filter_map(|k| tail.sharp_tail(k, 0)).min();
+    let mut rows = Vec::new();
+    for (p, sd) in paper.iter().zip(&sound_depths) {
+        let k0 = p.k0;
+        let field = scaled_field(s, k0, beta)?;
+        let pd = paper_depth(&psi, &p.fg.0, eps, Rounding::Nearest)?;
+        let sd = sd[0];
+        let mut seen: Vec<DepthReading> = Vec::new();
+        let mut read = |n: u64| {
+            if let Some(r) = seen.iter().find(|r| r.steps == n) {
+                return r.clone();
+            }
+            let r = measure_surface_reading(s, &field, sum.as_ref(), n, eps, cap);
+            seen.push(r.clone());
+            r
+        };
+        rows.push(DepthRow {
+            k0,
+            paper_depth: pd,
+            paper_as_steps: pd.map(&mut read),
+            paper_as_blocks: pd.map(|n| read(n * k0 as u64)),
+            sound_depth: sd,
+            sound: sd.map(&mut read),
+        });
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]
@@ -575,6 +851,37 @@ mod tests {
 
     fn q(n: i64, d: i64) -> BigRational {
         BigRational::new(n.into(), d.into())
+    }
+
+    #[test]
+    fn rank_one_distance_is_the_brute_force_maximum() {
+        // ‖F^L − F^n‖ over all pairs of level-L vertices, by brute force, against the hull.
+        for name in ["chaikin", "dfh4", "dlm3"] {
+            let s = preset(name).unwrap().scheme::<&str>(&[]).unwrap();
+            let (g, v) = scaled_field(&s, 2, &q(1, 3)).unwrap();
+            let (gl, vl) = (refine(&s, &g, 3).unwrap(), refine(&s, &v, 3).unwrap());
+            for n in 0..3 {
+                let sh = 3 - n;
+                let lin = |c: &Polygon<BigRational>, m: usize| {
+                    let len = c.points.len();
+                    let (i, r) = (m >> sh, (m & ((1 << sh) - 1)) as i64);
+                    let w = q(r, 1 << sh);
+                    &c.points[i % len][0] * (q(1, 1) - &w) + &c.points[(i + 1) % len][0] * w
+                };
+                let mut brute = BigRational::zero();
+                for (a, x) in gl[3].points.iter().enumerate() {
+                    for (b, y) in vl[3].points.iter().enumerate() {
+                        let d = (&x[0] * &y[0] - lin(&gl[n], a) * lin(&vl[n], b)).abs();
+                        brute = brute.max(d);
+                    }
+                }
+                assert_eq!(
+                    rank_one_distance(&gl[n], &gl[3], &vl[n], &vl[3], sh),
+                    brute,
+                    "{name} n = {n}"
+                );
+            }
+        }
     }
 
     #[test]
