@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use subdepth_core::polygon::write_polygon;
+use subdepth_core::polygon::{write_grid, write_polygon};
 use subdepth_core::request::SchemeInfo;
 use subdepth_core::verify::{DepthCheck, DepthReading, VerifyOutput, VerifyReport, VerifyRequest};
-use subdepth_core::worst_case::worst_polygon;
+use subdepth_core::worst_case::{worst_field, worst_polygon};
 
 use crate::args::SchemeArgs;
 use crate::output::{print_json, print_scheme};
@@ -26,7 +26,9 @@ pub(crate) struct VerifyArgs {
     #[arg(long)]
     pub(crate) json: bool,
     /// Write the worst-case polygon (the proof) to FILE: of the first k0 whose paper constant is
-    /// not an upper bound, else of the largest k0.
+    /// not an upper bound, else of the largest k0. With --surface: the worst-case closed grid
+    /// (rank-one g_i v_j, rows separated by blank lines) of the first k0 whose paper surface
+    /// constant is not an upper bound, which attains the sound F_k0 G_k0.
     #[arg(long, value_name = "FILE")]
     pub(crate) emit_polygon: Option<PathBuf>,
     /// Check the depth claims for this β = ||Δf^0|| (exact: 1/10, 0.1, 1e-1).
@@ -57,7 +59,44 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
     } = req.run().map_err(|e| e.to_string())?;
 
     let mut emitted = None;
-    if let Some(path) = &a.emit_polygon {
+    if let (Some(path), true) = (&a.emit_polygon, a.surface) {
+        let k0 = report
+            .surface
+            .iter()
+            .find(|c| !c.paper_is_bound)
+            .map_or(a.k0, |c| c.k0);
+        let (s, _) = req.scheme.resolve().map_err(|e| e.to_string())?;
+        let w = worst_field(&s, k0).map_err(|e| e.to_string())?;
+        let g = w.grid();
+        let rows: Vec<Vec<Vec<_>>> = (0..g.rows)
+            .map(|i| (0..g.cols).map(|j| g.at(i, j).to_vec()).collect())
+            .collect();
+        let row = &report.surface[k0 - 1];
+        let (j1, j2) = w.index();
+        let scheme_arg = info.name.as_ref().map_or_else(
+            || format!("--a0 '{}' --a1 '{}'", info.a0.join(", "), info.a1.join(", ")),
+            |n| format!("--scheme {n}"),
+        );
+        let comments = [
+            format!(
+                "worst-case closed grid for {scheme_arg}, k0 = {k0} (subdepth verify --surface): {} rows (blocks) of {} points",
+                g.rows, g.cols
+            ),
+            "f_ij = g_i v_j: Δg = the signs of the worst class of the eq-7 d, v = that of the eq-7 f (the scheme)".into(),
+            format!(
+                "refined {k0} times with eq. (5), periodic in both directions: ||Δ^1 f^{k0}|| / ||Δ^1 f^0|| = {} = F_{k0} G_{k0} = {} · {} (sound); the paper's F_{k0}G_{k0} = {}",
+                row.attained, row.f, row.g, row.paper
+            ),
+            format!("the maximum sits at the level-{k0} node ({j1}, {j2}) (row, column)"),
+            format!(
+                "check: subdepth refine {scheme_arg} --surface --polygon FILE --levels {k0} --closed --exact --json"
+            ),
+        ];
+        let refs: Vec<&str> = comments.iter().map(String::as_str).collect();
+        std::fs::write(path, write_grid(&rows, &refs))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        emitted = Some((path.clone(), k0, "grid"));
+    } else if let Some(path) = &a.emit_polygon {
         let k0 = report
             .curve
             .iter()
@@ -97,7 +136,7 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
         let refs: Vec<&str> = comments.iter().map(String::as_str).collect();
         std::fs::write(path, write_polygon(&w.polygon.points, &refs))
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        emitted = Some((path.clone(), k0));
+        emitted = Some((path.clone(), k0, "polygon"));
     }
 
     if a.json {
@@ -108,12 +147,19 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
         });
     }
     print_human(&info, &report);
-    if let Some((p, k0)) = emitted {
+    if let Some((p, k0, what)) = emitted {
         println!();
-        println!(
-            "wrote the worst-case polygon of k0 = {k0} to {} (a closed polygon; refine it with --closed)",
-            p.display()
-        );
+        if what == "grid" {
+            println!(
+                "wrote the worst-case grid of k0 = {k0} to {} (closed in both directions; refine it with --surface --closed)",
+                p.display()
+            );
+        } else {
+            println!(
+                "wrote the worst-case polygon of k0 = {k0} to {} (a closed polygon; refine it with --closed)",
+                p.display()
+            );
+        }
     }
     Ok(())
 }
@@ -219,6 +265,26 @@ fn print_depth(d: &DepthCheck) {
         match row.sound_depth {
             Some(k) => println!("    sound depth {k}: {}", reading(&row.sound)),
             None => println!("    sound depth: none (sound D_k0 >= 1)"),
+        }
+    }
+    if !d.surface.is_empty() {
+        println!(
+            "Surface depth claims (Theorem 6, beta1 = beta2 = beta3 = beta), measured on the rank-one worst-case field with largest difference beta:"
+        );
+        for row in &d.surface {
+            println!("  k0 = {}:", row.k0);
+            match row.paper_depth {
+                Some(k) => {
+                    println!("    paper depth k = {k}");
+                    println!("      read as steps:  {}", reading(&row.paper_as_steps));
+                    println!("      read as blocks: {}", reading(&row.paper_as_blocks));
+                }
+                None => println!("    paper depth: none (paper FG_k0 >= 1)"),
+            }
+            match row.sound_depth {
+                Some(k) => println!("    sound depth {k}: {}", reading(&row.sound)),
+                None => println!("    sound depth: none (sound F_i G_i >= 1 for i <= k0)"),
+            }
         }
     }
     println!(

@@ -400,6 +400,28 @@ pub fn write_polygon(points: &[Point], comments: &[&str]) -> String {
     out
 }
 
+/// Writes a grid's exact points as polygon-file text: one block per row, rows separated by a
+/// blank line, so [`parse_polygon`] reads it back as a [`PolygonData::Grid`]; after
+/// `#`-prefixed comment lines.
+///
+/// ```
+/// use subdepth_core::polygon::{parse_polygon, write_grid, PolygonData};
+/// let PolygonData::Grid(g) = parse_polygon("0\n1/2\n\n1\n3\n").unwrap() else { panic!() };
+/// let text = write_grid(&g, &["a 2 x 2 grid"]);
+/// assert_eq!(text, "# a 2 x 2 grid\n0\n1/2\n\n1\n3\n");
+/// assert_eq!(parse_polygon(&text).unwrap(), PolygonData::Grid(g));
+/// ```
+pub fn write_grid(rows: &[Vec<Point>], comments: &[&str]) -> String {
+    let mut out = write_polygon(&[], comments);
+    for (i, r) in rows.iter().enumerate() {
+        if i > 0 {
+            out.push('\n');
+        }
+        out.push_str(&write_polygon(r, &[]));
+    }
+    out
+}
+
 /// A rational `r ≥ sqrt(x)` (equal when `x` is the square of a rational), within a relative
 /// `2^-64` of it. `x ≥ 0`.
 ///
