@@ -29,11 +29,15 @@
 //!   `Σ_{j≥n} s_j = Σ_{i=r}^{k0−1} D_{k0}^q D_i + D_{k0}^{q+1}/(1 − D_{k0}) · Σ_{i=0}^{k0−1} D_i`.
 //! - **Sharper**: `s_0 = 1`, `s_j = D_j` for `1 ≤ j ≤ k0`, and `s_j = min_{1≤i≤k0} D_i s_{j−i}`
 //!   beyond. *Proof* that `s_j ≥ ‖S^j‖`: by induction, `‖S^j‖ ≤ ‖S^i‖ ‖S^{j−i}‖ ≤ D_i s_{j−i}`
-//!   for every `i`. *Tail*: for any `k*` with `D_{k*} < 1`, `s_j ≤ D_{k*} s_{j−k*}` for every
-//!   `j ≥ k*` (for `j > k0` by the min, for `j ≤ k0` because `D_j ≤ D_{k*} D_{j−k*}`), so every
-//!   `j ≥ J`, written `J + i + m k*` with `0 ≤ i < k*`, has `s_j ≤ D_{k*}^m s_{J+i}` and
-//!   `Σ_{j≥J} s_j ≤ (Σ_{i<k*} s_{J+i}) / (1 − D_{k*})`. Beyond `j = k0` the `s_j` are rounded
-//!   **up** to 192-bit dyadic rationals, which keeps the numbers small and the bound valid.
+//!   for every `i`. *Tail*: for any `k*` with `D_{k*} < 1`, every `j ≥ J`, written
+//!   `J + i + m k*` with `0 ≤ i < k*`, has, for the **true** norms,
+//!   `‖S^j‖ ≤ ‖S^{k*}‖^m ‖S^{J+i}‖ ≤ D_{k*}^m s_{J+i}` (submultiplicativity, and
+//!   `s_{J+i} ≥ ‖S^{J+i}‖` as just shown), so
+//!   `Σ_{j≥J} ‖S^j‖ ≤ (Σ_{i<k*} s_{J+i}) / (1 − D_{k*})`. Beyond `j = k0` the `s_j` are rounded
+//!   **up** to 192-bit dyadic rationals, which keeps the numbers small; the rounding can make
+//!   a computed `s_j` exceed `D_{k*} s_{j−k*}` (by up to a relative `2^−192`), so the tail is
+//!   *not* argued through `s_j ≤ D_{k*} s_{j−k*}`: only `s_j ≥ ‖S^j‖` is used, and rounding up
+//!   keeps it.
 //! - The depth of row `k0` is the smallest `n` for which **some** valid bound is `≤ ε`: the
 //!   sharper bound of row `k0`, the baseline of row `k0`, and everything row `k0 − 1` had. So it
 //!   never grows with `k0` and is never above the baseline. Once the bound at `n` is `≤ ε`, so is
