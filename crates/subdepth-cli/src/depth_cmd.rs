@@ -131,6 +131,8 @@ impl DepthArgs {
             mode: Some(self.mode.into()),
             surface: self.surface,
             rounding: Some(self.rounding.into()),
+            // Paper-mode cells are checked on the given polygon and the worst cases.
+            check: Some(true),
         };
         // Name the file in polygon errors.
         if let Some((name, _)) = &polygon {
@@ -200,8 +202,13 @@ fn print_human(r: &DepthReport) {
     for row in &r.rows {
         print!("{:>4}  {:>10.5}", row.k0, row.constant.value());
         for c in &row.depths {
+            let mark = match c.check.as_ref().map(|x| x.verdict.as_str()) {
+                Some("not a bound") => " ✗",
+                Some(_) => " ✓",
+                None => "",
+            };
             let cell = match (r.mode, c.k, c.steps) {
-                (Mode::Paper, Some(k), Some(s)) => format!("{k} ({s} steps)"),
+                (Mode::Paper, Some(k), Some(s)) => format!("{k} ({s} steps){mark}"),
                 (_, Some(k), _) => format!("{k}"),
                 _ => {
                     none = true;
@@ -216,5 +223,28 @@ fn print_human(r: &DepthReport) {
         println!(
             "no depth: the row's constants never drop below 1, so these constants give no bound."
         );
+    }
+    if r.mode == Mode::Paper {
+        println!(
+            "✗ = not a bound: a real input refined exactly has ‖F^∞ − F^steps‖∞ > ε; ✓ = holds on the worst-case input of its row; unmarked = not decided (paper depths are not theorems)."
+        );
+        for row in &r.rows {
+            for c in &row.depths {
+                let Some(x) = c.check.as_ref().filter(|x| x.verdict == "not a bound") else {
+                    continue;
+                };
+                let lower = x.error_lower.as_ref().map_or(0.0, |e| e.value());
+                println!(
+                    "  k0 = {}, ε = {}: {} steps are NOT enough: {} refined to level {} has error ≥ {:.3e}; proof: {}",
+                    row.k0,
+                    c.eps,
+                    c.steps.unwrap_or(0),
+                    x.input,
+                    x.deepest,
+                    lower,
+                    x.proof.as_deref().unwrap_or("-")
+                );
+            }
+        }
     }
 }

@@ -246,7 +246,11 @@ where
                 .enumerate()
                 .map(|(k, g)| {
                     let pts: Vec<Vec<Vec<serde_json::Value>>> = (0..g.rows)
-                        .map(|i| (0..g.cols).map(|j| g.at(i, j).iter().map(&f).collect()).collect())
+                        .map(|i| {
+                            (0..g.cols)
+                                .map(|j| g.at(i, j).iter().map(&f).collect())
+                                .collect()
+                        })
                         .collect();
                     serde_json::json!({"level": k, "rows": g.rows, "cols": g.cols, "points": pts})
                 })
@@ -311,8 +315,16 @@ fn obj<T: Coord + ToF64>(levels: &[Grid<T>]) -> Result<String, String> {
                 let _ = writeln!(out, "v {x} {y} {z}");
             }
         }
-        let ri = if g.closed.wraps_i() { g.rows } else { g.rows.saturating_sub(1) };
-        let cj = if g.closed.wraps_j() { g.cols } else { g.cols.saturating_sub(1) };
+        let ri = if g.closed.wraps_i() {
+            g.rows
+        } else {
+            g.rows.saturating_sub(1)
+        };
+        let cj = if g.closed.wraps_j() {
+            g.cols
+        } else {
+            g.cols.saturating_sub(1)
+        };
         let id = |i: usize, j: usize| base + (i % g.rows) * g.cols + (j % g.cols);
         for i in 0..ri {
             for j in 0..cj {

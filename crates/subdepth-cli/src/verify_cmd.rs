@@ -74,7 +74,13 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
         let row = &report.surface[k0 - 1];
         let (j1, j2) = w.index();
         let scheme_arg = info.name.as_ref().map_or_else(
-            || format!("--a0 '{}' --a1 '{}'", info.a0.join(", "), info.a1.join(", ")),
+            || {
+                format!(
+                    "--a0 '{}' --a1 '{}'",
+                    info.a0.join(", "),
+                    info.a1.join(", ")
+                )
+            },
             |n| format!("--scheme {n}"),
         );
         let comments = [

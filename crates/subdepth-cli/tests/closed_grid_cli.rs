@@ -15,8 +15,17 @@ fn issue_grid() -> std::path::PathBuf {
 
 fn depth_json(file: &str, closed: Option<&str>) -> serde_json::Value {
     let mut args = vec![
-        "depth", "--scheme", "chaikin", "--surface", "--polygon", file, "--eps", "1e-3", "--k0",
-        "5", "--json",
+        "depth",
+        "--scheme",
+        "chaikin",
+        "--surface",
+        "--polygon",
+        file,
+        "--eps",
+        "1e-3",
+        "--k0",
+        "5",
+        "--json",
     ];
     if let Some(c) = closed {
         args.push("--closed");
@@ -68,25 +77,47 @@ fn closed_grid_counts_the_wrap_edges() {
     // only zero-length edges here.
     assert_eq!(steps(&depth_json(f, Some("both"))), [12; 5]);
     let cols = depth_json(f, Some("cols"));
-    assert_eq!((betas(&cols), steps(&cols)), (vec!["7".into(), "0".into(), "7".into()], vec![12; 5]));
+    assert_eq!(
+        (betas(&cols), steps(&cols)),
+        (vec!["7".into(), "0".into(), "7".into()], vec![12; 5])
+    );
     assert_eq!(cols["closed"], "cols");
     let rows = depth_json(f, Some("rows"));
-    assert_eq!((betas(&rows), steps(&rows)), (vec!["1".into(), "0".into(), "1".into()], vec![9; 5]));
+    assert_eq!(
+        (betas(&rows), steps(&rows)),
+        (vec!["1".into(), "0".into(), "1".into()], vec![9; 5])
+    );
     let open = depth_json(f, None);
     assert_eq!(open["closed"], false);
     assert_eq!(betas(&open), ["1", "0", "1"]);
     assert_eq!(steps(&open), [9; 5]);
     // Text output says the wrap edges were measured.
     let (code, out, _) = run(&[
-        "depth", "--scheme", "chaikin", "--surface", "--polygon", f, "--closed", "cols",
-        "--eps", "1e-3",
+        "depth",
+        "--scheme",
+        "chaikin",
+        "--surface",
+        "--polygon",
+        f,
+        "--closed",
+        "cols",
+        "--eps",
+        "1e-3",
     ]);
     assert_eq!(code, 0);
     assert!(out.contains("β1, β2, β3 = 7, 0, 7 (closed: cols"), "{out}");
     // A bad value is an error naming the flag; --closed with --beta is refused, not ignored.
     let (code, _, err) = run(&[
-        "depth", "--scheme", "chaikin", "--surface", "--polygon", f, "--closed", "ring",
-        "--eps", "1e-3",
+        "depth",
+        "--scheme",
+        "chaikin",
+        "--surface",
+        "--polygon",
+        f,
+        "--closed",
+        "ring",
+        "--eps",
+        "1e-3",
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("--closed"), "{err}");
@@ -171,7 +202,10 @@ fn closed_grid_depth_holds_and_the_open_depth_is_refuted() {
     let e9 = scaled_distance(&levels, 9);
     // ε = 1/1000: upper(12) ≤ ε and lower(9) > ε, compared exactly.
     assert!(1000 * (e12 + tail) <= scale, "depth 12 is not within ε");
-    assert!(1000 * (e9 - tail) > scale, "the open-grid depth 9 is not refuted");
+    assert!(
+        1000 * (e9 - tail) > scale,
+        "the open-grid depth 9 is not refuted"
+    );
     // The issue's number: ‖F^∞ − F^9‖ ≥ 5.1e-3.
     assert!(10_000 * (e9 - tail) >= 51 * scale);
 }

@@ -19,7 +19,14 @@ fn json(args: &[&str]) -> serde_json::Value {
 fn dfh4_emitted_grid_refines_to_the_sound_surface_constant() {
     let file = tmp_path("dfh4-grid.txt");
     let f = file.to_str().unwrap();
-    let (code, out, err) = run(&["verify", "--scheme", "dfh4", "--surface", "--emit-polygon", f]);
+    let (code, out, err) = run(&[
+        "verify",
+        "--scheme",
+        "dfh4",
+        "--surface",
+        "--emit-polygon",
+        f,
+    ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("wrote the worst-case grid of k0 = 2"), "{out}");
     let text = std::fs::read_to_string(&file).unwrap();
@@ -29,16 +36,39 @@ fn dfh4_emitted_grid_refines_to_the_sound_surface_constant() {
         .split("\n\n")
         .map(|b| b.lines().filter(|l| !l.starts_with('#')).count())
         .collect();
-    assert!(blocks.len() >= 2 && blocks.iter().all(|&n| n == blocks[0] && n >= 2), "{blocks:?}");
+    assert!(
+        blocks.len() >= 2 && blocks.iter().all(|&n| n == blocks[0] && n >= 2),
+        "{blocks:?}"
+    );
 
-    let v = json(&["verify", "--scheme", "dfh4", "--surface", "--k0", "2", "--json"]);
-    let sound = v["surface"][1]["sound"]["exact"].as_str().unwrap().to_string();
+    let v = json(&[
+        "verify",
+        "--scheme",
+        "dfh4",
+        "--surface",
+        "--k0",
+        "2",
+        "--json",
+    ]);
+    let sound = v["surface"][1]["sound"]["exact"]
+        .as_str()
+        .unwrap()
+        .to_string();
     assert!((v["surface"][1]["sound"]["value"].as_f64().unwrap() - 0.41715).abs() < 5e-6);
     assert_eq!(v["surface"][1]["paper_is_bound"], false);
 
     let r = json(&[
-        "refine", "--scheme", "dfh4", "--surface", "--polygon", f, "--levels", "2", "--closed",
-        "--exact", "--json",
+        "refine",
+        "--scheme",
+        "dfh4",
+        "--surface",
+        "--polygon",
+        f,
+        "--levels",
+        "2",
+        "--closed",
+        "--exact",
+        "--json",
     ]);
     assert_eq!(r["closed"], "both");
     let levels = &r["measurements"]["levels"];
@@ -55,17 +85,44 @@ fn dfh4_emitted_grid_refines_to_the_sound_surface_constant() {
 #[test]
 fn verify_json_has_surface_depth_rows_for_every_preset() {
     for name in [
-        "chaikin", "dlm3", "dfh4", "dlg4", "weissman6", "linear", "bspline3", "bspline4",
+        "chaikin",
+        "dlm3",
+        "dfh4",
+        "dlg4",
+        "weissman6",
+        "linear",
+        "bspline3",
+        "bspline4",
     ] {
         let v = json(&[
-            "verify", "--scheme", name, "--surface", "--k0", "3", "--beta", "1/10", "--eps",
-            "1e-3", "--depth-points", "2048", "--json",
+            "verify",
+            "--scheme",
+            name,
+            "--surface",
+            "--k0",
+            "3",
+            "--beta",
+            "1/10",
+            "--eps",
+            "1e-3",
+            "--depth-points",
+            "2048",
+            "--json",
         ]);
         let rows = v["depth"]["surface"].as_array().unwrap();
         assert_eq!(rows.len(), 3, "{name}");
         let d = json(&[
-            "depth", "--scheme", name, "--surface", "--k0", "3", "--beta", "1/10", "--eps",
-            "1e-3", "--json",
+            "depth",
+            "--scheme",
+            name,
+            "--surface",
+            "--k0",
+            "3",
+            "--beta",
+            "1/10",
+            "--eps",
+            "1e-3",
+            "--json",
         ]);
         for (row, drow) in rows.iter().zip(d["rows"].as_array().unwrap()) {
             assert_eq!(row["sound_depth"], drow["depths"][0]["steps"], "{name}");
@@ -78,10 +135,22 @@ fn verify_json_has_surface_depth_rows_for_every_preset() {
     }
     // Chaikin k0 = 2: Theorem 6's depth read as single steps is refuted by the real field.
     let v = json(&[
-        "verify", "--scheme", "chaikin", "--surface", "--k0", "2", "--beta", "1/10", "--eps",
-        "1e-4", "--json",
+        "verify",
+        "--scheme",
+        "chaikin",
+        "--surface",
+        "--k0",
+        "2",
+        "--beta",
+        "1/10",
+        "--eps",
+        "1e-4",
+        "--json",
     ]);
-    assert_eq!(v["depth"]["surface"][1]["paper_as_steps"]["verdict"], "refuted");
+    assert_eq!(
+        v["depth"]["surface"][1]["paper_as_steps"]["verdict"],
+        "refuted"
+    );
 }
 
 /// A strict reader of the OBJ subset written: `o`, `v x y z`, `f a b c d` with 1-based indices.
@@ -104,7 +173,10 @@ fn parse_obj(text: &str) -> (usize, Vec<[usize; 4]>, usize) {
                 let ids: Vec<usize> = it.map(|x| x.parse().expect("face index")).collect();
                 assert_eq!(ids.len(), 4, "quads: {line}");
                 for &i in &ids {
-                    assert!(i >= 1 && i <= verts, "index {i} of {verts} vertices: {line}");
+                    assert!(
+                        i >= 1 && i <= verts,
+                        "index {i} of {verts} vertices: {line}"
+                    );
                 }
                 faces.push([ids[0], ids[1], ids[2], ids[3]]);
             }
@@ -130,21 +202,41 @@ fn refine_surface_writes_csv_json_and_obj_open_or_closed() {
     // Chaikin (t = 1): open 3 x 4 → 4 x 6 → 6 x 10; rows closed (j wraps): 3 x 4 → 4 x 8 → 6 x 16.
     let cases: [(&[&str], [(usize, usize); 3], (bool, bool)); 4] = [
         (&[], [(3, 4), (4, 6), (6, 10)], (false, false)),
-        (&["--closed", "rows"], [(3, 4), (4, 8), (6, 16)], (false, true)),
-        (&["--closed", "cols"], [(3, 4), (6, 6), (12, 10)], (true, false)),
+        (
+            &["--closed", "rows"],
+            [(3, 4), (4, 8), (6, 16)],
+            (false, true),
+        ),
+        (
+            &["--closed", "cols"],
+            [(3, 4), (6, 6), (12, 10)],
+            (true, false),
+        ),
         (&["--closed"], [(3, 4), (6, 8), (12, 16)], (true, true)),
     ];
     for (extra, sizes, (wi, wj)) in cases {
         let mut args = vec![
-            "refine", "--scheme", "chaikin", "--surface", "--polygon", f, "--levels", "2",
-            "--format", "obj",
+            "refine",
+            "--scheme",
+            "chaikin",
+            "--surface",
+            "--polygon",
+            f,
+            "--levels",
+            "2",
+            "--format",
+            "obj",
         ];
         args.extend_from_slice(extra);
         let (code, out, err) = run(&args);
         assert_eq!(code, 0, "{err}");
         let (verts, faces, objects) = parse_obj(&out);
         assert_eq!(objects, 3);
-        assert_eq!(verts, sizes.iter().map(|(r, c)| r * c).sum::<usize>(), "{extra:?}");
+        assert_eq!(
+            verts,
+            sizes.iter().map(|(r, c)| r * c).sum::<usize>(),
+            "{extra:?}"
+        );
         let quads: usize = sizes
             .iter()
             .map(|&(r, c)| (if wi { r } else { r - 1 }) * (if wj { c } else { c - 1 }))
@@ -183,7 +275,15 @@ fn refine_surface_writes_csv_json_and_obj_open_or_closed() {
     }
     // Refusals name what is wrong.
     let (code, _, err) = run(&[
-        "refine", "--scheme", "chaikin", "--surface", "--polygon", f, "--levels", "2", "--format",
+        "refine",
+        "--scheme",
+        "chaikin",
+        "--surface",
+        "--polygon",
+        f,
+        "--levels",
+        "2",
+        "--format",
         "svg",
     ]);
     assert_eq!(code, 2);
@@ -192,11 +292,27 @@ fn refine_surface_writes_csv_json_and_obj_open_or_closed() {
     std::fs::write(&curve, "0 0\n1 0\n").unwrap();
     let c = curve.to_str().unwrap();
     let (code, _, err) = run(&[
-        "refine", "--scheme", "chaikin", "--polygon", c, "--levels", "2", "--closed", "rows",
+        "refine",
+        "--scheme",
+        "chaikin",
+        "--polygon",
+        c,
+        "--levels",
+        "2",
+        "--closed",
+        "rows",
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("--closed rows"), "{err}");
-    let (code, _, err) = run(&["refine", "--scheme", "chaikin", "--polygon", f, "--levels", "1"]);
+    let (code, _, err) = run(&[
+        "refine",
+        "--scheme",
+        "chaikin",
+        "--polygon",
+        f,
+        "--levels",
+        "1",
+    ]);
     assert_eq!(code, 2);
     assert!(err.contains("--surface"), "{err}");
 }
@@ -209,7 +325,15 @@ fn refine_levels_are_capped() {
     std::fs::write(&curve, "0\n1\n").unwrap();
     let c = curve.to_str().unwrap();
     for exact in [false, true] {
-        let mut args = vec!["refine", "--scheme", "chaikin", "--polygon", c, "--levels", "1000000"];
+        let mut args = vec![
+            "refine",
+            "--scheme",
+            "chaikin",
+            "--polygon",
+            c,
+            "--levels",
+            "1000000",
+        ];
         if exact {
             args.push("--exact");
         }
@@ -218,13 +342,28 @@ fn refine_levels_are_capped() {
         assert!(err.contains("cap of 64"), "{err}");
     }
     // 64 levels are fine, and the parameters stay exact there: i / 2^64.
-    let (code, out, err) = run(&["refine", "--scheme", "chaikin", "--polygon", c, "--levels", "64"]);
+    let (code, out, err) = run(&[
+        "refine",
+        "--scheme",
+        "chaikin",
+        "--polygon",
+        c,
+        "--levels",
+        "64",
+    ]);
     assert_eq!(code, 0, "{err}");
     let last = out.lines().last().unwrap();
     assert!(last.starts_with("64,1,1/18446744073709551616,"), "{last}");
     // A closed polygon hits the per-level point cap first.
     let (code, _, err) = run(&[
-        "refine", "--scheme", "chaikin", "--polygon", c, "--levels", "30", "--closed",
+        "refine",
+        "--scheme",
+        "chaikin",
+        "--polygon",
+        c,
+        "--levels",
+        "30",
+        "--closed",
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("above the cap"), "{err}");

@@ -37,6 +37,20 @@
 //! `k0` steps, Theorem 3/6), `k` in sound mode. `k` and `steps` are `null` where no depth exists
 //! (the row's constants never drop below 1).
 //!
+//! # Paper-mode cells checked on real inputs
+//!
+//! Paper-mode depths are often not bounds (Theorem 2 itself fails, not only its rounding). With
+//! `"check": true` (the CLI's `depth` sets it), every paper-mode cell that can be checked gets
+//! a `check` object ([`CellCheck`]): its `steps` are measured, exactly, on
+//! the given polygon (curves, if one was given) and on the worst-case input of its row
+//! ([`crate::worst_case`]: the polygon scaled to `‖Δf^0‖ = β`, or the rank-one field scaled to
+//! `β1, β2, β3`), refined up to 10 levels past the depth with at most 2^12 points, with the
+//! rigorous enclosure of `‖F^∞ − F^n‖∞` of [`crate::measure::limit_interval`]. The verdict is
+//! `"not a bound"` when some input's error provably exceeds ε (with `proof`: how to get the
+//! refuting input) or `"holds on the worst case"` when the worst-case input's error is provably
+//! within ε; cells that cannot be decided have no `check`. Sound-mode cells never have one
+//! (they are theorems).
+//!
 //! ```
 //! use subdepth_core::depth_request::DepthRequest;
 //! let req: DepthRequest = serde_json::from_str(
@@ -60,6 +74,7 @@ use crate::exact::Exact;
 use crate::polygon::{
     Closure, Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
 };
+use crate::refine::Polygon;
 use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec, parse_num};
 
 /// A control polygon given inline.
@@ -104,6 +119,28 @@ pub struct DepthRequest {
     pub surface: bool,
     /// Paper mode's rounding (default nearest).
     pub rounding: Option<Rounding>,
+    /// Paper mode: check each cell on real inputs (module docs); default off (it refines
+    /// polygons exactly, which takes a moment).
+    pub check: Option<bool>,
+}
+
+/// A paper-mode cell measured on a real input (module docs).
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct CellCheck {
+    /// `"not a bound"` or `"holds on the worst case"`.
+    pub verdict: String,
+    /// What was refined, in words.
+    pub input: String,
+    /// The deepest level refined.
+    pub deepest: usize,
+    /// Lower end of the enclosure of `‖F^∞ − F^steps‖∞` (when known).
+    pub error_lower: Option<Exact>,
+    /// Upper end of the enclosure.
+    pub error_upper: Option<Exact>,
+    /// For `"not a bound"`: the command that writes the refuting input (or says it is the
+    /// given polygon).
+    pub proof: Option<String>,
 }
 
 /// One cell: the depth for one ε.
@@ -117,6 +154,13 @@ pub struct DepthCell {
     pub k: Option<u64>,
     /// Refinement steps (`k · k0` in paper mode, `k` in sound mode), or `null`.
     pub steps: Option<u64>,
+    /// Paper mode with `check`: the cell measured on real inputs (module docs); absent when
+    /// not checked or undecided.
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip_serializing_if = "Option::is_none", default)
+    )]
+    pub check: Option<CellCheck>,
 }
 
 /// One row `k0` of a depth table.
@@ -263,7 +307,9 @@ impl DepthRequest {
                         )));
                     }
                 };
-                Ok(Betas::Curve(curve_beta(&p, closed, norm).map_err(poly_err)?))
+                Ok(Betas::Curve(
+                    curve_beta(&p, closed, norm).map_err(poly_err)?,
+                ))
             }
             (PolygonData::Grid(g), true) => Ok(Betas::Surface(
                 grid_betas(&g, self.closed, norm).map_err(poly_err)?,
@@ -298,6 +344,12 @@ impl DepthRequest {
             eps.push((e.trim().to_string(), v));
         }
         let betas = self.betas()?;
+        let check = mode == Mode::Paper && self.check.unwrap_or(false);
+        let user_curve = if check && !self.surface {
+            self.curve_polygon()?
+        } else {
+            None
+        };
         let which = if self.surface {
             Which::Surface
         } else {
@@ -314,7 +366,18 @@ impl DepthRequest {
             eps,
             betas,
             rounding: self.rounding.unwrap_or_default(),
+            check: check.then_some(PaperCheck { user_curve }),
         })
+    }
+
+    /// The given curve as a polygon to refine (exact), if `polygon` is a curve.
+    fn curve_polygon(&self) -> Result<Option<Polygon<BigRational>>, RequestError> {
+        let pts = match &self.polygon {
+            Some(PolygonInput::Text(t)) => parse_curve(t).ok(),
+            Some(PolygonInput::Curve(p)) => Some(parse_points(p)?),
+            _ => None,
+        };
+        Ok(pts.and_then(|p| Polygon::new(p, self.closed == Closure::Both).ok()))
     }
 
     /// Computes the report to the end.
@@ -336,7 +399,16 @@ pub struct DepthJob {
     eps: Vec<(String, BigRational)>,
     betas: Betas,
     rounding: Rounding,
+    check: Option<PaperCheck>,
 }
+
+/// What the paper-mode cell check measures besides the worst cases.
+struct PaperCheck {
+    user_curve: Option<Polygon<BigRational>>,
+}
+
+/// Points at the deepest level of a paper-mode cell check.
+const CHECK_POINTS: usize = 1 << 12;
 
 impl DepthJob {
     /// Advances the constants walk by at most `budget` class nodes.
@@ -359,8 +431,114 @@ impl DepthJob {
             &self.eps,
             &self.betas,
             self.rounding,
+            self.check.as_ref(),
             &c,
         )
+    }
+}
+
+/// The scheme as command-line arguments (for the `proof` of a [`CellCheck`]).
+fn scheme_args(info: &SchemeInfo) -> String {
+    match &info.name {
+        Some(n) => {
+            let mut s = format!("--scheme {n}");
+            for (k, v) in &info.params {
+                s.push_str(&format!(" --param {k}={v}"));
+            }
+            s
+        }
+        None => format!(
+            "--a0 \"{}\" --a1 \"{}\"",
+            info.a0.join(", "),
+            info.a1.join(", ")
+        ),
+    }
+}
+
+/// Checks one paper-mode cell (module docs).
+#[allow(clippy::too_many_arguments)]
+fn check_cell(
+    scheme: &crate::scheme::Scheme,
+    info: &SchemeInfo,
+    pc: &PaperCheck,
+    betas: &Betas,
+    k0: usize,
+    steps: u64,
+    eps_text: &str,
+    eps: &BigRational,
+) -> Option<CellCheck> {
+    use crate::verify::{DepthReading, measure_reading, measure_surface_reading, scaled_field};
+    let mk = |r: &DepthReading, verdict: &str, input: String, proof: Option<String>| CellCheck {
+        verdict: verdict.into(),
+        input,
+        deepest: r.deepest.unwrap_or(0),
+        error_lower: r.error_lower.clone(),
+        error_upper: r.error_upper.clone(),
+        proof,
+    };
+    match betas {
+        Betas::Curve(beta) => {
+            if let Some(p) = &pc.user_curve {
+                let r = measure_reading(scheme, p, steps, eps, CHECK_POINTS);
+                if r.verdict == "refuted" {
+                    return Some(mk(
+                        &r,
+                        "not a bound",
+                        "the given polygon".into(),
+                        Some(format!(
+                            "the given polygon itself: subdepth refine {} --polygon FILE --levels {}{} --exact --json",
+                            scheme_args(info),
+                            r.deepest.unwrap_or(0),
+                            if p.closed { " --closed" } else { "" }
+                        )),
+                    ));
+                }
+            }
+            let w = crate::worst_case::worst_polygon(scheme, k0).ok()?;
+            let poly = crate::worst_case::scaled(&w.polygon, beta);
+            let r = measure_reading(scheme, &poly, steps, eps, CHECK_POINTS);
+            let input = format!("the worst-case closed polygon of k0 = {k0}, scaled to β");
+            match r.verdict {
+                "refuted" => Some(mk(
+                    &r,
+                    "not a bound",
+                    input,
+                    Some(format!(
+                        "subdepth verify {} --k0 {k0} --beta {} --eps {eps_text} --emit-polygon FILE",
+                        scheme_args(info),
+                        crate::expr::format_exact(beta)
+                    )),
+                )),
+                "holds" => Some(mk(&r, "holds on the worst case", input, None)),
+                _ => None,
+            }
+        }
+        Betas::Surface(bs) => {
+            let field = scaled_field(scheme, k0, bs).ok()?;
+            let fg: Vec<BigRational> = crate::constants::surface_constants(scheme, Mode::Sound, 8)
+                .ok()?
+                .into_iter()
+                .map(|c| c.fg.0)
+                .collect();
+            let tail = SoundTail::new(fg);
+            let sum = (1..=8).filter_map(|k| tail.sharp_tail(k, 0)).min();
+            let r = measure_surface_reading(scheme, &field, sum.as_ref(), steps, eps, CHECK_POINTS);
+            let input =
+                format!("the rank-one worst-case closed grid of k0 = {k0}, scaled to β1, β2, β3");
+            match r.verdict {
+                "refuted" => Some(mk(
+                    &r,
+                    "not a bound",
+                    input,
+                    Some(format!(
+                        "subdepth verify {} --surface --k0 {k0} --emit-polygon FILE (the grid of k0 = {k0}; scale it to β1, β2, β3)",
+                        scheme_args(info)
+                    )),
+                )),
+                "holds" => Some(mk(&r, "holds on the worst case", input, None)),
+                _ => None,
+            }
+        }
     }
 }
 
@@ -374,6 +552,7 @@ fn build_report(
     eps: &[(String, BigRational)],
     betas: &Betas,
     rounding: Rounding,
+    check: Option<&PaperCheck>,
     c: &Constants,
 ) -> Result<DepthReport, RequestError> {
     let g = gamma(scheme);
@@ -418,10 +597,17 @@ fn build_report(
                     .iter()
                     .map(|(text, v)| {
                         let k = paper_depth(&prefactor, d, v, rounding).map_err(err)?;
+                        let steps = k.map(|k| k * k0 as u64);
                         Ok(DepthCell {
                             eps: text.clone(),
                             k,
-                            steps: k.map(|k| k * k0 as u64),
+                            steps,
+                            check: match (check, steps) {
+                                (Some(pc), Some(n)) => {
+                                    check_cell(scheme, &info, pc, betas, k0, n, text, v)
+                                }
+                                _ => None,
+                            },
                         })
                     })
                     .collect::<Result<Vec<_>, RequestError>>()?;
@@ -452,6 +638,7 @@ fn build_report(
                             eps: text.clone(),
                             k: *n,
                             steps: *n,
+                            check: None,
                         })
                         .collect(),
                 })

@@ -181,7 +181,8 @@ impl<T: Coord> Fracs<T> {
     fn new(sh: usize) -> Self {
         let mut table = Vec::new();
         if sh <= FRAC_TABLE_SHIFT {
-            let step = T::from_rational(&BigRational::new(BigInt::from(1), BigInt::from(1u64) << sh));
+            let step =
+                T::from_rational(&BigRational::new(BigInt::from(1), BigInt::from(1u64) << sh));
             let mut x = T::zero();
             table.reserve(1 << sh);
             for _ in 0..(1usize << sh) {
@@ -220,10 +221,20 @@ fn max_dist_to<'a, T: Coord + 'a>(target: &[T], terms: impl Iterator<Item = (T, 
 
 /// `‖F^{fine} − F^{coarse}‖∞` at the fine vertices, fine = coarse refined `sh` levels.
 fn curve_distance<T: Coord>(coarse: &Polygon<T>, fine: &Polygon<T>, sh: usize) -> T {
+    curve_distance_upto(coarse, fine, sh, fine.points.len())
+}
+
+/// [`curve_distance`] over the fine vertices of index `< upto` only.
+fn curve_distance_upto<T: Coord>(
+    coarse: &Polygon<T>,
+    fine: &Polygon<T>,
+    sh: usize,
+    upto: usize,
+) -> T {
     let n = coarse.points.len();
     let fracs = Fracs::<T>::new(sh);
     let mut best = T::zero();
-    for (big, p) in fine.points.iter().enumerate() {
+    for (big, p) in fine.points.iter().enumerate().take(upto) {
         if let Some(w) = weights::<T>(big, sh, n, coarse.closed, &fracs) {
             let d = max_dist_to(
                 p,
@@ -419,9 +430,25 @@ pub fn measure_surface<T: Coord>(s: &Scheme, levels: &[Grid<T>]) -> Measurements
 }
 
 /// `‖F^∞ − F^k‖∞` enclosed from the deepest level `L` of `levels` alone:
-/// `[‖F^L − F^k‖∞ − tail, ‖F^L − F^k‖∞ + tail]` (the lower end clamped at 0 and only for closed
-/// polygons, see the module docs), or `None` without a sound tail bound. Cheaper than
-/// [`measure_curve`] when only one level matters.
+/// `[‖F^L − F^k‖∞ − tail, ‖F^L − F^k‖∞ + tail]` (the lower end clamped at 0), or `None` without
+/// a sound tail bound. Cheaper than [`measure_curve`] when only one level matters.
+///
+/// The lower end needs vertices where the limit exists: every vertex of a closed polygon; for
+/// an open polygon with `t ≥ 1`, whose parameter domain `[0, (n_k − 1)/2^k]` shrinks by
+/// `(2t − 1)/2^{k+1}` per level to `[0, (n_L − 2t)/2^L]`, the level-`L` vertices of index
+/// `≤ n_L − 2t`; otherwise (`t = 0`, or no such vertex) it is `None`.
+///
+/// ```
+/// use subdepth_core::{presets::preset, refine::{Polygon, refine}, measure::limit_interval};
+/// use num_rational::BigRational;
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// // The open polygon (0, 1): at parameter 0, F^n = 1/2 − 2^-(n+1) → 1/2.
+/// let q = |n: i64| vec![BigRational::from_integer(n.into())];
+/// let p = Polygon::new(vec![q(0), q(1)], false).unwrap();
+/// let (lo, hi) = limit_interval(&s, &refine(&s, &p, 12).unwrap(), 2).unwrap();
+/// let exact = BigRational::new(1.into(), 8.into());
+/// assert!(lo.unwrap().0 <= exact && exact <= hi.0);
+/// ```
 ///
 /// ```
 /// use subdepth_core::{presets::preset, refine::{Polygon, refine}, measure::limit_interval};
@@ -447,8 +474,21 @@ pub fn limit_interval<T: Coord>(
     } else {
         curve_distance(&levels[k], &levels[deepest], deepest - k)
     };
-    let lower = levels[0].closed.then(|| {
-        let l = deep.clone() - tail.clone();
+    let t = s.t();
+    let n_l = levels[deepest].points.len();
+    let inside = if levels[0].closed {
+        Some(deep.clone())
+    } else if t >= 1 && n_l >= 2 * t {
+        Some(if k == deepest {
+            T::zero()
+        } else {
+            curve_distance_upto(&levels[k], &levels[deepest], deepest - k, n_l - 2 * t + 1)
+        })
+    } else {
+        None
+    };
+    let lower = inside.map(|d| {
+        let l = d - tail.clone();
         if l < T::zero() { T::zero() } else { l }.report()
     });
     Some((lower, (deep + tail).report()))

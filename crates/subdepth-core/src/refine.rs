@@ -610,7 +610,10 @@ pub fn refine_grid<T: Coord>(
     let (wrap_i, wrap_j) = (g.closed.wraps_i(), g.closed.wraps_j());
     let rows = level_counts(g.rows, 1, t, wrap_i, levels)?;
     let cols = level_counts(g.cols, 1, t, wrap_j, levels)?;
-    check_total(levels, rows.iter().zip(&cols).map(|(r, c)| r.saturating_mul(*c)))?;
+    check_total(
+        levels,
+        rows.iter().zip(&cols).map(|(r, c)| r.saturating_mul(*c)),
+    )?;
     for (level, (r, c)) in rows.iter().zip(&cols).enumerate() {
         let total = r.saturating_mul(*c);
         if total > MAX_POINTS {

@@ -465,7 +465,26 @@ pub struct DepthCheck {
     pub surface: Vec<DepthRow>,
 }
 
-fn measure_reading(
+/// Points of level `l` of a polygon of `n0` points (closed: `n0 2^l`; open: `2(n − t)` per
+/// level), `None` when it overflows or an open polygon runs out of points.
+fn points_at(n0: usize, t: usize, closed: bool, l: u64) -> Option<usize> {
+    let mut n = n0;
+    for _ in 0..l {
+        n = if closed {
+            n.checked_mul(2)?
+        } else if n > t {
+            2 * (n - t)
+        } else {
+            return None;
+        };
+        if n > crate::refine::MAX_POINTS {
+            return Some(n);
+        }
+    }
+    Some(n)
+}
+
+pub(crate) fn measure_reading(
     s: &Scheme,
     p: &Polygon<BigRational>,
     steps: u64,
@@ -474,7 +493,10 @@ fn measure_reading(
 ) -> DepthReading {
     let n0 = p.points.len();
     // The deepest level that fits under the cap, at most DEPTH_EXTRA_LEVELS past `steps`.
-    let fits = |l: u64| l < 40 && n0.checked_shl(l as u32).is_some_and(|n| n <= cap);
+    let fits = |l: u64| {
+        (l as usize) <= crate::refine::MAX_LEVELS
+            && points_at(n0, s.t(), p.closed, l).is_some_and(|n| n <= cap)
+    };
     let not_measured = DepthReading {
         steps,
         deepest: None,
@@ -594,26 +616,28 @@ pub fn check_depth_capped(
     })
 }
 
-/// The rank-one worst-case field of one `k0` as two closed curves, scaled by `λ` so that
-/// `max(‖Δ^1 f‖, ‖Δ^2 f‖, ‖Δ^3 f‖) = β` (`f = λ g ⊗ v`; `Δ^3` is `Δ^1` shifted).
-fn scaled_field(
+/// The rank-one worst-case field of one `k0` as two closed curves, scaled by the largest `λ`
+/// with `‖Δ^t (λ f)‖∞ ≤ β_t` for `t = 1, 2, 3` (`f = g ⊗ v`; `Δ^3` is `Δ^1` shifted, so
+/// `‖Δ^3 f‖ = ‖Δ^1 f‖`): the field then satisfies the hypothesis of a depth claim for
+/// `β1, β2, β3`.
+pub(crate) fn scaled_field(
     s: &Scheme,
     k0: usize,
-    beta: &BigRational,
+    betas: &[BigRational; 3],
 ) -> Result<(Polygon<BigRational>, Polygon<BigRational>), VerifyError> {
     let w = worst_field(s, k0)?;
     let err = |source| VerifyError::Refine { k0, source };
     let g = Polygon::new(w.g.iter().map(|x| vec![x.clone()]).collect(), true).map_err(err)?;
-    let v = Polygon::new(w.v.values.iter().map(|x| vec![x.clone()]).collect(), true)
-        .map_err(err)?;
+    let v =
+        Polygon::new(w.v.values.iter().map(|x| vec![x.clone()]).collect(), true).map_err(err)?;
     let d1 = g.diff_norm() * sup(&v);
     let d2 = sup(&g) * v.diff_norm();
-    let big = d1.max(d2);
-    let lambda = if big.is_zero() {
-        BigRational::zero()
-    } else {
-        beta / big
-    };
+    let lambda = [(&betas[0], &d1), (&betas[1], &d2), (&betas[2], &d1)]
+        .into_iter()
+        .filter(|(_, d)| d.is_positive())
+        .map(|(b, d)| b / d)
+        .min()
+        .unwrap_or_else(BigRational::zero);
     Ok((scaled(&g, &lambda), v))
 }
 
@@ -714,7 +738,7 @@ fn rank_one_distance(
     BigRational::new(best, y * x)
 }
 
-fn measure_surface_reading(
+pub(crate) fn measure_surface_reading(
     s: &Scheme,
     field: &(Polygon<BigRational>, Polygon<BigRational>),
     sum: Option<&BigRational>,
@@ -741,8 +765,10 @@ fn measure_surface_reading(
     while l < steps + DEPTH_EXTRA_LEVELS && fits(l + 1) {
         l += 1;
     }
-    let (Ok(gl), Ok(vl)) = (refine(s, &field.0, l as usize), refine(s, &field.1, l as usize))
-    else {
+    let (Ok(gl), Ok(vl)) = (
+        refine(s, &field.0, l as usize),
+        refine(s, &field.1, l as usize),
+    ) else {
         return not_measured;
     };
     let (n, l) = (steps as usize, l as usize);
@@ -820,7 +846,7 @@ pub fn check_surface_depth(
     let mut rows = Vec::new();
     for (p, sd) in paper.iter().zip(&sound_depths) {
         let k0 = p.k0;
-        let field = scaled_field(s, k0, beta)?;
+        let field = scaled_field(s, k0, &[beta.clone(), beta.clone(), beta.clone()])?;
         let pd = paper_depth(&psi, &p.fg.0, eps, Rounding::Nearest)?;
         let sd = sd[0];
         let mut seen: Vec<DepthReading> = Vec::new();
@@ -858,7 +884,7 @@ mod tests {
         // ‖F^L − F^n‖ over all pairs of level-L vertices, by brute force, against the hull.
         for name in ["chaikin", "dfh4", "dlm3"] {
             let s = preset(name).unwrap().scheme::<&str>(&[]).unwrap();
-            let (g, v) = scaled_field(&s, 2, &q(1, 3)).unwrap();
+            let (g, v) = scaled_field(&s, 2, &[q(1, 3), q(1, 3), q(1, 3)]).unwrap();
             let (gl, vl) = (refine(&s, &g, 3).unwrap(), refine(&s, &v, 3).unwrap());
             for n in 0..3 {
                 let sh = 3 - n;

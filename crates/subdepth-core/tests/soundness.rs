@@ -148,7 +148,12 @@ fn diff_norms(l: &Level, wrap: (bool, bool)) -> [BigRational; 2] {
     let rows = l.v.len();
     let d2 = l.v.iter().map(|r| max_diff(r, wrap.1)).max().unwrap();
     let d1 = (0..l.v[0].len())
-        .map(|j| max_diff(&l.v.iter().map(|r| r[j].clone()).collect::<Vec<_>>(), wrap.0))
+        .map(|j| {
+            max_diff(
+                &l.v.iter().map(|r| r[j].clone()).collect::<Vec<_>>(),
+                wrap.0,
+            )
+        })
         .max()
         .unwrap();
     let _ = rows;
@@ -259,10 +264,14 @@ impl Input {
             for j in 0..n {
                 let (i1, j1) = ((i + 1) % m, (j + 1) % n);
                 if i < ri {
-                    b[0] = b[0].clone().max((self.point(i1, j) - self.point(i, j)).abs());
+                    b[0] = b[0]
+                        .clone()
+                        .max((self.point(i1, j) - self.point(i, j)).abs());
                 }
                 if j < cj {
-                    b[1] = b[1].clone().max((self.point(i, j1) - self.point(i, j)).abs());
+                    b[1] = b[1]
+                        .clone()
+                        .max((self.point(i, j1) - self.point(i, j)).abs());
                 }
                 if i < ri && j < cj {
                     b[2] = b[2]
