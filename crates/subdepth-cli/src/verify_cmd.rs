@@ -246,9 +246,15 @@ fn reading(r: &Option<DepthReading>) -> String {
             let range = match (&r.error_lower, &r.error_upper) {
                 (Some(l), Some(u)) => format!(" error in [{:.3e}, {:.3e}]", l.value(), u.value()),
                 (None, Some(u)) => format!(" error <= {:.3e}", u.value()),
+                (Some(l), None) => format!(" error >= {:.3e}", l.value()),
                 _ => String::new(),
             };
-            format!("{} steps: {}{range}", r.steps, r.verdict)
+            let how = match (r.method, &r.note) {
+                ("windows", _) => " (windows: lower bound only)".to_string(),
+                (_, Some(n)) if r.verdict == "not measured" => format!(" ({n})"),
+                _ => String::new(),
+            };
+            format!("{} steps: {}{range}{how}", r.steps, r.verdict)
         }
     }
 }
@@ -297,6 +303,7 @@ fn print_depth(d: &DepthCheck) {
         "  refuted = the polygon's distance to its limit provably exceeds eps; holds = provably within eps;"
     );
     println!(
-        "  not measured = the polygon would exceed the point cap (--depth-points) at that depth."
+        "  inconclusive = neither; a polygon too large for --depth-points points is refined exactly in windows, which gives a lower bound only;"
     );
+    println!("  not measured = no reading (the reason is given).");
 }

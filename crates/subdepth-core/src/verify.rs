@@ -422,8 +422,15 @@ pub struct DepthReading {
     /// Upper end of the enclosure.
     pub error_upper: Option<Exact>,
     /// `"refuted"` (error > ε proven), `"holds"` (error ≤ ε proven), `"inconclusive"`, or
-    /// `"not measured"` (the polygon would exceed the point cap).
+    /// `"not measured"` (`note` says why).
     pub verdict: &'static str,
+    /// `"full"` (every point of the deepest level, both ends of the enclosure), `"windows"`
+    /// (periodic refinement of the small worst-case input in windows: a lower bound only, see
+    /// [`windowed_reading`]) or `"none"`.
+    pub method: &'static str,
+    /// Why the reading is not measured, or what limits it.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub note: Option<String>,
 }
 
 /// The depth check of one `k0`.
@@ -497,25 +504,32 @@ pub(crate) fn measure_reading(
         (l as usize) <= crate::refine::MAX_LEVELS
             && points_at(n0, s.t(), p.closed, l).is_some_and(|n| n <= cap)
     };
-    let not_measured = DepthReading {
+    let not_measured = |why: String| DepthReading {
         steps,
         deepest: None,
         error_lower: None,
         error_upper: None,
         verdict: "not measured",
+        method: "none",
+        note: Some(why),
     };
     if !fits(steps) {
-        return not_measured;
+        if p.closed {
+            return windowed_reading(s, p, steps, eps);
+        }
+        return not_measured(format!(
+            "the polygon would exceed {cap} points at level {steps} (--depth-points)"
+        ));
     }
     let mut l = steps;
     while l < steps + DEPTH_EXTRA_LEVELS && fits(l + 1) {
         l += 1;
     }
     let Ok(levels) = refine(s, p, l as usize) else {
-        return not_measured;
+        return not_measured(format!("the polygon cannot be refined {l} times"));
     };
     let Some((lower, upper)) = limit_interval(s, &levels, steps as usize) else {
-        return not_measured;
+        return not_measured("no sound constant D_k0 < 1 (k0 <= 8) bounds the tail".into());
     };
     let verdict = if lower.as_ref().is_some_and(|x| x.0 > *eps) {
         "refuted"
@@ -530,6 +544,206 @@ pub(crate) fn measure_reading(
         error_lower: lower,
         error_upper: Some(upper),
         verdict,
+        method: "full",
+        note: None,
+    }
+}
+
+/// Window width (points) at each level of [`windowed_reading`], beyond `2t`.
+const WINDOW_EXTRA: usize = 8;
+/// Windows kept per level.
+const WINDOW_BEAM: usize = 16;
+/// Levels refined past the depth inside each window.
+const WINDOW_LEVELS: usize = 12;
+/// Windows refined past the depth (the best of the beam).
+const WINDOW_FINAL: usize = 4;
+/// The deepest depth measured in windows (exact numbers grow with the level).
+pub const MAX_WINDOW_STEPS: u64 = 400;
+
+/// Rule (1) once on a non-periodic window of integer numerators: `2 (w − t)` values.
+fn window_step(rules: &[Vec<BigInt>; 2], t: usize, v: &[BigInt]) -> Vec<BigInt> {
+    let m = v.len().saturating_sub(t);
+    let mut out = Vec::with_capacity(2 * m);
+    for i in 0..m {
+        for rule in rules {
+            let mut acc = BigInt::zero();
+            for (k, a) in rule.iter().enumerate() {
+                if !a.is_zero() {
+                    acc += a * &v[i + k];
+                }
+            }
+            out.push(acc);
+        }
+    }
+    out
+}
+
+fn window_score(v: &[BigInt]) -> BigInt {
+    v.windows(2)
+        .map(|w| (&w[1] - &w[0]).abs())
+        .max()
+        .unwrap_or_else(BigInt::zero)
+}
+
+/// A lower bound on `‖F^∞ − F^n‖∞` of a closed polygon too large to refine whole at level
+/// `n`: refinement is local (level-`m+1` points `2i+e` read level-`m` points `i..i+t`), so a
+/// window of `w` consecutive level-`m` points gives `2(w − t)` level-`m+1` points exactly. The
+/// polygon is refined whole while it is small (2^12 points), then [`WINDOW_BEAM`] windows of
+/// `2t + 8` points are followed down, keeping at each level the children with the largest
+/// differences (a heuristic for *where*; every number is exact). At level `n` the best
+/// [`WINDOW_FINAL`] windows are refined [`WINDOW_LEVELS`] more levels and `E = max |F^{n+L} − F^n|` is taken over its
+/// level-`n+L` vertices (exact: `F^{n+L} − F^n` is linear between them). With the sound tail
+/// `‖F^∞ − F^{n+L}‖∞ ≤ γ ‖Δf^m‖ Σ_{i≥n+L−m} s_i` from the last level `m` refined whole
+/// ([`SoundTail::sharp_tail`] on eight sound `D_k`), `‖F^∞ − F^n‖∞ ≥ E − tail`. It proves "refuted" or nothing: there is no upper end.
+///
+/// ```
+/// use subdepth_core::{presets::preset, verify::windowed_reading, worst_case::{scaled, worst_polygon}};
+/// use subdepth_core::expr::parse_value;
+/// let s = preset("chaikin").unwrap().scheme::<&str>(&[]).unwrap();
+/// let p = scaled(&worst_polygon(&s, 5).unwrap().polygon, &parse_value("1/10").unwrap());
+/// // Table 2's D_5 row read as 6 single steps, for ε = 2.4e-11: far from enough.
+/// let r = windowed_reading(&s, &p, 6, &parse_value("2.4e-11").unwrap());
+/// assert_eq!((r.verdict, r.method), ("refuted", "windows"));
+/// ```
+pub fn windowed_reading(
+    s: &Scheme,
+    p: &Polygon<BigRational>,
+    steps: u64,
+    eps: &BigRational,
+) -> DepthReading {
+    let none = |why: String| DepthReading {
+        steps,
+        deepest: None,
+        error_lower: None,
+        error_upper: None,
+        verdict: "not measured",
+        method: "none",
+        note: Some(why),
+    };
+    if steps > MAX_WINDOW_STEPS {
+        return none(format!(
+            "depth {steps} is above {MAX_WINDOW_STEPS} steps, the deepest measured in windows"
+        ));
+    }
+    if p.dim() != 1 || !p.closed {
+        return none("windows take a closed polygon in R^1".into());
+    }
+    let t = s.t();
+    let deepest = steps as usize + WINDOW_LEVELS;
+    let Ok(norms) = curve_constants(s, Mode::Sound, 8) else {
+        return none("no sound constants".into());
+    };
+    let sound_tail = SoundTail::new(norms.into_iter().map(|c| c.d.0).collect());
+    if sound_tail.sharp_tail(8, 0).is_none() {
+        return none("no sound constant D_k0 < 1 (k0 <= 8) bounds the tail".into());
+    }
+    // Integer rules over their common denominator d; level-m numerators over q d^m.
+    use num_integer::Integer;
+    let d = s
+        .a0()
+        .iter()
+        .chain(s.a1())
+        .fold(BigInt::one(), |l, x| l.lcm(x.denom()));
+    let rules = [s.a0(), s.a1()].map(|r| {
+        r.iter()
+            .map(|x| x.numer() * (&d / x.denom()))
+            .collect::<Vec<BigInt>>()
+    });
+    let q = p
+        .points
+        .iter()
+        .fold(BigInt::one(), |l, x| l.lcm(x[0].denom()));
+    let mut full: Vec<BigInt> = p
+        .points
+        .iter()
+        .map(|x| x[0].numer() * (&q / x[0].denom()))
+        .collect();
+    let width = 2 * t + WINDOW_EXTRA;
+    let mut level = 0usize;
+    // Whole periodic refinement while small.
+    while level < steps as usize && full.len() * 2 <= (1 << 12) {
+        let n = full.len();
+        let ext: Vec<BigInt> = (0..n + t).map(|i| full[i % n].clone()).collect();
+        full = window_step(&rules, t, &ext);
+        level += 1;
+    }
+    // The tail beyond level n + L from the last whole level m, measured exactly:
+    // Σ_{j≥n+L} ‖Δf^j‖ ≤ ‖Δf^m‖ Σ_{i≥n+L−m} ‖S^i‖.
+    let n = full.len();
+    let dm = (0..n)
+        .map(|i| (&full[(i + 1) % n] - &full[i]).abs())
+        .max()
+        .unwrap_or_else(BigInt::zero);
+    let dm = BigRational::new(dm, &q * num_traits::pow(d.clone(), level));
+    let tail = gamma(s)
+        * dm
+        * sound_tail
+            .sharp_tail(8, (deepest - level) as u64)
+            .expect("contractive");
+    // Windows of the periodic level, the largest differences first.
+    let mut windows: Vec<Vec<BigInt>> = (0..n)
+        .map(|i| (0..width).map(|k| full[(i + k) % n].clone()).collect())
+        .collect();
+    let keep = |ws: &mut Vec<Vec<BigInt>>| {
+        ws.sort_by_cached_key(|w| std::cmp::Reverse(window_score(w)));
+        ws.truncate(WINDOW_BEAM);
+    };
+    keep(&mut windows);
+    while level < steps as usize {
+        let mut children = Vec::with_capacity(2 * windows.len());
+        for w in &windows {
+            let c = window_step(&rules, t, w);
+            children.push(c[..width].to_vec());
+            children.push(c[c.len() - width..].to_vec());
+        }
+        windows = children;
+        keep(&mut windows);
+        level += 1;
+    }
+    // At level n: refine each window L levels and measure inside it.
+    let sh = WINDOW_LEVELS;
+    let dl = num_traits::pow(d.clone(), sh);
+    let mut best = BigInt::zero();
+    for w in windows.iter().take(WINDOW_FINAL) {
+        let mut f = w.clone();
+        for _ in 0..sh {
+            f = window_step(&rules, t, &f);
+        }
+        // F^n at fine relative index r: ((2^sh − ρ) c_i + ρ c_{i+1}) / (q d^n 2^sh), i = r >> sh;
+        // F^{n+L} = f_r / (q d^{n+L}). Common denominator q d^{n+L} 2^sh.
+        for (r, x) in f.iter().enumerate() {
+            let (i, rho) = (r >> sh, (r & ((1 << sh) - 1)) as u64);
+            if i + 1 >= w.len() {
+                break;
+            }
+            let coarse = &w[i] * BigInt::from((1u64 << sh) - rho) + &w[i + 1] * BigInt::from(rho);
+            let diff = ((x << sh) - coarse * &dl).abs();
+            if diff > best {
+                best = diff;
+            }
+        }
+    }
+    let den = (q * num_traits::pow(d, deepest)) << sh;
+    let lower = BigRational::new(best, den) - &tail;
+    let lower = if lower.is_negative() {
+        BigRational::zero()
+    } else {
+        lower
+    };
+    DepthReading {
+        steps,
+        deepest: Some(deepest),
+        verdict: if lower > *eps {
+            "refuted"
+        } else {
+            "inconclusive"
+        },
+        error_lower: Some(Exact(lower)),
+        error_upper: None,
+        method: "windows",
+        note: Some(format!(
+            "too large to refine whole: {WINDOW_FINAL} windows refined exactly to level {deepest} (a lower bound only)"
+        )),
     }
 }
 
@@ -748,18 +962,22 @@ pub(crate) fn measure_surface_reading(
 ) -> DepthReading {
     let n0 = field.0.points.len().max(field.1.points.len());
     let fits = |l: u64| l < 40 && n0.checked_shl(l as u32).is_some_and(|n| n <= cap);
-    let not_measured = DepthReading {
+    let not_measured = |why: String| DepthReading {
         steps,
         deepest: None,
         error_lower: None,
         error_upper: None,
         verdict: "not measured",
+        method: "none",
+        note: Some(why),
     };
     let Some(sum) = sum else {
-        return not_measured;
+        return not_measured("no sound F_k G_k < 1 bounds the tail".into());
     };
     if !fits(steps) {
-        return not_measured;
+        return not_measured(format!(
+            "each factor of the rank-one field would exceed {cap} points at level {steps} (--depth-points)"
+        ));
     }
     let mut l = steps;
     while l < steps + DEPTH_EXTRA_LEVELS && fits(l + 1) {
@@ -769,7 +987,7 @@ pub(crate) fn measure_surface_reading(
         refine(s, &field.0, l as usize),
         refine(s, &field.1, l as usize),
     ) else {
-        return not_measured;
+        return not_measured(format!("the field cannot be refined {l} times"));
     };
     let (n, l) = (steps as usize, l as usize);
     let dist = if n == l {
@@ -800,6 +1018,8 @@ pub(crate) fn measure_surface_reading(
         error_lower: Some(Exact(lower)),
         error_upper: Some(Exact(upper)),
         verdict,
+        method: "full",
+        note: None,
     }
 }
 
@@ -906,6 +1126,27 @@ mod tests {
                     brute,
                     "{name} n = {n}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn windows_give_a_lower_bound_within_the_full_enclosure() {
+        // Where the whole polygon fits, the windowed lower bound lies below the full upper end,
+        // and for Chaikin (whose worst case is a zigzag everywhere) it is close to the full
+        // lower end.
+        for (name, steps) in [("chaikin", 7u64), ("dfh4", 6), ("bspline3", 7)] {
+            let s = preset(name).unwrap().scheme::<&str>(&[]).unwrap();
+            let p = scaled(&worst_polygon(&s, 3).unwrap().polygon, &q(1, 10));
+            let eps = q(1, 1_000_000_000);
+            let full = measure_reading(&s, &p, steps, &eps, 1 << 16);
+            let win = windowed_reading(&s, &p, steps, &eps);
+            assert_eq!((full.method, win.method), ("full", "windows"), "{name}");
+            let lo = win.error_lower.unwrap().0;
+            assert!(lo <= full.error_upper.unwrap().0, "{name}");
+            if name == "chaikin" {
+                let flo = full.error_lower.unwrap().0;
+                assert!(lo.is_positive() && lo * q(2, 1) >= flo, "{name}");
             }
         }
     }
