@@ -27,8 +27,8 @@ pub(crate) struct VerifyArgs {
     pub(crate) json: bool,
     /// Write the worst-case polygon (the proof) to FILE: of the first k0 whose paper constant is
     /// not an upper bound, else of the largest k0. With --surface: the worst-case closed grid
-    /// (rank-one g_i v_j, rows separated by blank lines) of the first k0 whose paper surface
-    /// constant is not an upper bound, which attains the sound F_k0 G_k0.
+    /// (rank-one `g_i v_j`, rows separated by blank lines) of the first k0 whose paper surface
+    /// constant is not an upper bound, which attains the sound `F_k0 G_k0`.
     #[arg(long, value_name = "FILE")]
     pub(crate) emit_polygon: Option<PathBuf>,
     /// Check the depth claims for this β = ||Δf^0|| (exact: 1/10, 0.1, 1e-1).

@@ -184,9 +184,10 @@ fn closed_grid_depth_holds_and_the_open_depth_is_refuted() {
         .collect();
     let g = Grid::new(8, 4, pts, true).unwrap();
     let gl = refine_grid(&s, &g, 3).unwrap();
-    for i in 0..gl[3].rows {
+    assert_eq!(gl[3].rows, levels[3].len());
+    for (i, x) in levels[3].iter().enumerate() {
         for j in 0..gl[3].cols {
-            let want = BigRational::new(levels[3][i].into(), 64.into());
+            let want = BigRational::new((*x).into(), 64.into());
             assert_eq!(gl[3].at(i, j)[0], want, "node ({i}, {j})");
         }
     }

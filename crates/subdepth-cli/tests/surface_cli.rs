@@ -200,7 +200,8 @@ fn refine_surface_writes_csv_json_and_obj_open_or_closed() {
     std::fs::write(&file, text).unwrap();
     let f = file.to_str().unwrap();
     // Chaikin (t = 1): open 3 x 4 → 4 x 6 → 6 x 10; rows closed (j wraps): 3 x 4 → 4 x 8 → 6 x 16.
-    let cases: [(&[&str], [(usize, usize); 3], (bool, bool)); 4] = [
+    type Case<'a> = (&'a [&'a str], [(usize, usize); 3], (bool, bool));
+    let cases: [Case; 4] = [
         (&[], [(3, 4), (4, 6), (6, 10)], (false, false)),
         (
             &["--closed", "rows"],

@@ -105,7 +105,8 @@ fn factored_and_grid_surface_checks_agree() {
 fn eq5_direct(s: &Scheme, g: &Grid<BigRational>) -> Vec<Vec<BigRational>> {
     let t = s.t();
     let (r, c) = (g.rows, g.cols);
-    let (mr, mc) = if g.closed { (r, c) } else { (r - t, c - t) };
+    let mr = if g.closed.wraps_i() { r } else { r - t };
+    let mc = if g.closed.wraps_j() { c } else { c - t };
     let mut out = vec![vec![BigRational::zero(); 2 * mc]; 2 * mr];
     for i in 0..mr {
         for j in 0..mc {
@@ -131,7 +132,8 @@ fn eq5_direct(s: &Scheme, g: &Grid<BigRational>) -> Vec<Vec<BigRational>> {
 fn grid_refinement_is_eq5() {
     for name in ["dfh4", "dlm3", "weissman6"] {
         let s = scheme(name);
-        for closed in [true, false] {
+        use subdepth_core::polygon::Closure;
+        for closed in [Closure::Both, Closure::None, Closure::Rows, Closure::Cols] {
             let (r, c) = (7, 8);
             let pts = (0..r * c)
                 .map(|k| vec![q((k * k % 11) as i64 - 5, 3)])
@@ -143,6 +145,7 @@ fn grid_refinement_is_eq5() {
             for (i, row) in direct.iter().enumerate() {
                 for (j, v) in row.iter().enumerate() {
                     assert_eq!(&l[1].at(i, j)[0], v, "{name} closed={closed} ({i},{j})");
+                    assert_eq!(l[1].cols, row.len());
                 }
             }
         }
