@@ -550,13 +550,13 @@ pub(crate) fn measure_reading(
 }
 
 /// Window width (points) at each level of [`windowed_reading`], beyond `2t`.
-const WINDOW_EXTRA: usize = 8;
+pub const WINDOW_EXTRA: usize = 8;
 /// Windows kept per level.
-const WINDOW_BEAM: usize = 16;
+pub const WINDOW_BEAM: usize = 16;
 /// Levels refined past the depth inside each window.
-const WINDOW_LEVELS: usize = 12;
+pub const WINDOW_LEVELS: usize = 12;
 /// Windows refined past the depth (the best of the beam).
-const WINDOW_FINAL: usize = 4;
+pub const WINDOW_FINAL: usize = 4;
 /// The deepest depth measured in windows (exact numbers grow with the level).
 pub const MAX_WINDOW_STEPS: u64 = 400;
 
@@ -591,10 +591,11 @@ fn window_score(v: &[BigInt]) -> BigInt {
 /// polygon is refined whole while it is small (2^12 points), then [`WINDOW_BEAM`] windows of
 /// `2t + 8` points are followed down, keeping at each level the children with the largest
 /// differences (a heuristic for *where*; every number is exact). At level `n` the best
-/// [`WINDOW_FINAL`] windows are refined [`WINDOW_LEVELS`] more levels and `E = max |F^{n+L} − F^n|` is taken over its
-/// level-`n+L` vertices (exact: `F^{n+L} − F^n` is linear between them). With the sound tail
-/// `‖F^∞ − F^{n+L}‖∞ ≤ γ ‖Δf^m‖ Σ_{i≥n+L−m} s_i` from the last level `m` refined whole
-/// ([`SoundTail::sharp_tail`] on eight sound `D_k`), `‖F^∞ − F^n‖∞ ≥ E − tail`. It proves "refuted" or nothing: there is no upper end.
+/// [`WINDOW_FINAL`] windows are refined [`WINDOW_LEVELS`] more levels and
+/// `E = max |F^{n+L} − F^n|` is taken over their level-`n+L` vertices (exact: `F^{n+L} − F^n`
+/// is linear between them). With the sound tail `‖F^∞ − F^{n+L}‖∞ ≤ γ ‖Δf^m‖ Σ_{i≥n+L−m} s_i`
+/// from the last level `m` refined whole ([`SoundTail::sharp_tail`] on eight sound `D_k`),
+/// `‖F^∞ − F^n‖∞ ≥ E − tail`. It proves "refuted" or nothing: there is no upper end.
 ///
 /// ```
 /// use subdepth_core::{presets::preset, verify::windowed_reading, worst_case::{scaled, worst_polygon}};
