@@ -615,3 +615,36 @@ proptest! {
         check(&s, spec, &input)?;
     }
 }
+
+/// The request's `closed` takes `true`/`false` (as before) and the direction names; bad values
+/// and directions on a curve are errors that say what to write; the report says what was used.
+#[test]
+fn request_closed_field_shapes() {
+    let grid = r#"[[["0"],["0"]],[["1"],["1"]],[["5"],["5"]]]"#;
+    let run = |closed: &str, polygon: &str, surface: bool| {
+        let text = format!(
+            r#"{{"scheme": "chaikin", "polygon": {polygon}, "closed": {closed}, "eps": ["1e-3"], "k0": 1, "surface": {surface}}}"#
+        );
+        serde_json::from_str::<DepthRequest>(&text)
+            .map_err(|e| e.to_string())
+            .and_then(|r| r.run().map_err(|e| e.to_string()))
+    };
+    let b1 = |closed: &str| {
+        let rep = run(closed, grid, true).unwrap();
+        let v = serde_json::to_value(&rep).unwrap();
+        (rep.betas.unwrap()[0].to_string(), v["closed"].clone())
+    };
+    // Rows 0, 1, 5 (blocks): only closing the columns (i wraps) adds the 5 → 0 edge.
+    assert_eq!(b1("false"), ("4".into(), serde_json::json!(false)));
+    assert_eq!(b1(r#""none""#), ("4".into(), serde_json::json!(false)));
+    assert_eq!(b1(r#""rows""#), ("4".into(), serde_json::json!("rows")));
+    assert_eq!(b1(r#""cols""#), ("5".into(), serde_json::json!("cols")));
+    assert_eq!(b1(r#""both""#), ("5".into(), serde_json::json!(true)));
+    assert_eq!(b1("true"), ("5".into(), serde_json::json!(true)));
+    let err = run(r#""ring""#, grid, true).unwrap_err();
+    assert!(err.contains("rows, cols, both or none"), "{err}");
+    let curve = r#"[["0"],["1"],["5"]]"#;
+    assert_eq!(run("true", curve, false).unwrap().beta.to_string(), "5");
+    let err = run(r#""rows""#, curve, false).unwrap_err();
+    assert!(err.contains("a curve is closed with true"), "{err}");
+}
