@@ -110,7 +110,7 @@ fn verify_json_has_surface_depth_rows_for_every_preset() {
             "--json",
         ]);
         let rows = v["depth"]["surface"].as_array().unwrap();
-        assert_eq!(rows.len(), 3, "{name}");
+        assert_eq!(rows.len(), 2, "{name}");
         let d = json(&[
             "depth",
             "--scheme",
@@ -131,7 +131,20 @@ fn verify_json_has_surface_depth_rows_for_every_preset() {
             }
         }
         // The curve rows are still there, under their old name.
-        assert_eq!(v["depth"]["rows"].as_array().unwrap().len(), 3);
+        assert_eq!(v["depth"]["rows"].as_array().unwrap().len(), 2);
+        // Every reading says how it was measured, and why not when it was not.
+        for row in rows {
+            for key in ["paper_as_steps", "paper_as_blocks", "sound"] {
+                let r = &row[key];
+                if r.is_null() {
+                    continue;
+                }
+                assert!(["full", "windows", "none"].contains(&r["method"].as_str().unwrap()));
+                if r["verdict"] == "not measured" {
+                    assert!(r["note"].is_string(), "{name}: {r}");
+                }
+            }
+        }
     }
     // Chaikin k0 = 2: Theorem 6's depth read as single steps is refuted by the real field.
     let v = json(&[

@@ -557,6 +557,10 @@ pub const WINDOW_BEAM: usize = 16;
 pub const WINDOW_LEVELS: usize = 12;
 /// Windows refined past the depth (the best of the beam).
 pub const WINDOW_FINAL: usize = 4;
+/// Levels refined past the depth inside each window of a surface factor.
+pub const SURFACE_WINDOW_LEVELS: usize = 6;
+/// Windows per factor and score of a surface reading.
+pub const SURFACE_WINDOW_FINAL: usize = 2;
 /// The deepest depth measured in windows (exact numbers grow with the level).
 pub const MAX_WINDOW_STEPS: u64 = 400;
 
@@ -976,9 +980,7 @@ pub(crate) fn measure_surface_reading(
         return not_measured("no sound F_k G_k < 1 bounds the tail".into());
     };
     if !fits(steps) {
-        return not_measured(format!(
-            "each factor of the rank-one field would exceed {cap} points at level {steps} (--depth-points)"
-        ));
+        return windowed_surface_reading(s, field, steps, eps);
     }
     let mut l = steps;
     while l < steps + DEPTH_EXTRA_LEVELS && fits(l + 1) {
@@ -1091,6 +1093,238 @@ pub fn check_surface_depth(
     Ok(rows)
 }
 
+/// Rule (1)'s rules over their common denominator `d` (level-`m` numerators over `q d^m`).
+fn int_rules(s: &Scheme) -> ([Vec<BigInt>; 2], BigInt) {
+    use num_integer::Integer;
+    let d = s
+        .a0()
+        .iter()
+        .chain(s.a1())
+        .fold(BigInt::one(), |l, x| l.lcm(x.denom()));
+    let rules = [s.a0(), s.a1()].map(|r| {
+        r.iter()
+            .map(|x| x.numer() * (&d / x.denom()))
+            .collect::<Vec<BigInt>>()
+    });
+    (rules, d)
+}
+
+/// A closed polygon's numerators refined whole (periodically) while at most 2^12 points and at
+/// most `steps` levels: the values and the level reached.
+fn refine_whole(
+    rules: &[Vec<BigInt>; 2],
+    t: usize,
+    mut full: Vec<BigInt>,
+    steps: usize,
+) -> (Vec<BigInt>, usize) {
+    let mut level = 0;
+    while level < steps && full.len() * 2 <= (1 << 12) {
+        let n = full.len();
+        let ext: Vec<BigInt> = (0..n + t).map(|i| full[i % n].clone()).collect();
+        full = window_step(rules, t, &ext);
+        level += 1;
+    }
+    (full, level)
+}
+
+/// Windows of `2t + 8` points of the periodic level-`m` values, followed down to level `steps`
+/// keeping the [`WINDOW_BEAM`] best by `score`; the best `last` at the end.
+fn follow_windows(
+    rules: &[Vec<BigInt>; 2],
+    t: usize,
+    full: &[BigInt],
+    m: usize,
+    steps: usize,
+    score: fn(&[BigInt]) -> BigInt,
+    last: usize,
+) -> Vec<Vec<BigInt>> {
+    let width = 2 * t + WINDOW_EXTRA;
+    let n = full.len();
+    let keep = |ws: &mut Vec<Vec<BigInt>>| {
+        ws.sort_by_cached_key(|w| std::cmp::Reverse(score(w)));
+        ws.truncate(WINDOW_BEAM);
+    };
+    let mut windows: Vec<Vec<BigInt>> = (0..n)
+        .map(|i| (0..width).map(|k| full[(i + k) % n].clone()).collect())
+        .collect();
+    keep(&mut windows);
+    for _ in m..steps {
+        let mut children = Vec::with_capacity(2 * windows.len());
+        for w in &windows {
+            let c = window_step(rules, t, w);
+            children.push(c[..width].to_vec());
+            children.push(c[c.len() - width..].to_vec());
+        }
+        windows = children;
+        keep(&mut windows);
+    }
+    windows.truncate(last);
+    windows
+}
+
+fn window_sup(v: &[BigInt]) -> BigInt {
+    v.iter().map(|x| x.abs()).max().unwrap_or_else(BigInt::zero)
+}
+
+/// A window refined `sh` more levels, with the coarse window read at the fine vertices
+/// (numerators over `den · 2^sh`): `(fine, coarse upsampled)`, equally long.
+fn window_pair(
+    rules: &[Vec<BigInt>; 2],
+    t: usize,
+    w: &[BigInt],
+    sh: usize,
+) -> (Vec<BigInt>, Vec<BigInt>) {
+    let mut f = w.to_vec();
+    for _ in 0..sh {
+        f = window_step(rules, t, &f);
+    }
+    let mut up = Vec::with_capacity(f.len());
+    for r in 0..f.len() {
+        let (i, rho) = (r >> sh, (r & ((1 << sh) - 1)) as u64);
+        if i + 1 >= w.len() {
+            break;
+        }
+        up.push(&w[i] * BigInt::from((1u64 << sh) - rho) + &w[i + 1] * BigInt::from(rho));
+    }
+    f.truncate(up.len());
+    (f, up)
+}
+
+/// `min_k c_k^{⌊j/k⌋} c_{j mod k}` (`c_0 = 1`): a bound on `‖S^j‖` from the submultiplicative
+/// norms `c_1..c_K` of its powers.
+fn power_bound(c: &[BigRational], j: usize) -> BigRational {
+    let at = |i: usize| {
+        if i == 0 {
+            BigRational::one()
+        } else {
+            c[i - 1].clone()
+        }
+    };
+    (1..=c.len())
+        .map(|k| num_traits::pow(at(k), j / k) * at(j % k))
+        .min()
+        .expect("K ≥ 1")
+}
+
+/// The surface twin of [`windowed_reading`] for the rank-one field `g ⊗ v` (both closed, in
+/// `R^1`): each factor is refined whole while small (level `m`), then followed in windows (by
+/// largest difference and by largest value, [`SURFACE_WINDOW_FINAL`] of each) to level `n` and
+/// refined [`SURFACE_WINDOW_LEVELS`] more; `E` is the largest `|G^{n+L}_a V^{n+L}_b − G^n(x_a) V^n(y_b)|` over
+/// the window pairs' vertices (convex hull per window pair, as in the module docs). The tail
+/// beyond `M = n + L` is the sound surface factor at the rigorous `‖Δ^1 f^M‖ ≤ ‖Δg^m‖ D_{M−m}
+/// ‖v^m‖ F_{M−m}` and `‖Δ^2 f^M‖ ≤ ‖g^m‖ F_{M−m} ‖Δv^m‖ D_{M−m}` (`D`, `F` bounded by products
+/// of the eight sound constants; `D = G` is the difference operator's norm, `F` the scheme's)
+/// times `Σ_j s_j` of the sound `F_j G_j`. A lower bound only: "refuted" or "inconclusive".
+pub fn windowed_surface_reading(
+    s: &Scheme,
+    field: &(Polygon<BigRational>, Polygon<BigRational>),
+    steps: u64,
+    eps: &BigRational,
+) -> DepthReading {
+    let none = |why: String| DepthReading {
+        steps,
+        deepest: None,
+        error_lower: None,
+        error_upper: None,
+        verdict: "not measured",
+        method: "none",
+        note: Some(why),
+    };
+    if steps > MAX_WINDOW_STEPS {
+        return none(format!(
+            "depth {steps} is above {MAX_WINDOW_STEPS} steps, the deepest measured in windows"
+        ));
+    }
+    let Ok(c) = surface_constants(s, Mode::Sound, 8) else {
+        return none("no sound constants".into());
+    };
+    let Some(sum) = (1..=8)
+        .filter_map(|k| SoundTail::new(c.iter().map(|x| x.fg.0.clone()).collect()).sharp_tail(k, 0))
+        .min()
+    else {
+        return none("no sound F_k G_k < 1 (k <= 8) bounds the tail".into());
+    };
+    let fs: Vec<BigRational> = c.iter().map(|x| x.f.0.clone()).collect();
+    let gs: Vec<BigRational> = c.iter().map(|x| x.g.0.clone()).collect();
+    let (t, n, sh) = (s.t(), steps as usize, SURFACE_WINDOW_LEVELS);
+    let (rules, d) = int_rules(s);
+    let (gp, qg) = numerators(&field.0);
+    let (vp, qv) = numerators(&field.1);
+    let (g_full, mg) = refine_whole(&rules, t, gp, n);
+    let (v_full, mv) = refine_whole(&rules, t, vp, n);
+    // Rigorous sizes at level M from the whole levels m.
+    let m_big = n + sh;
+    let val = |nums: &[BigInt], q: &BigInt, m: usize| {
+        BigRational::new(window_sup(nums), q * num_traits::pow(d.clone(), m))
+    };
+    let dif = |nums: &[BigInt], q: &BigInt, m: usize| {
+        let k = nums.len();
+        let dm = (0..k)
+            .map(|i| (&nums[(i + 1) % k] - &nums[i]).abs())
+            .max()
+            .unwrap_or_else(BigInt::zero);
+        BigRational::new(dm, q * num_traits::pow(d.clone(), m))
+    };
+    let dg = dif(&g_full, &qg, mg) * power_bound(&gs, m_big - mg);
+    let gsup = val(&g_full, &qg, mg) * power_bound(&fs, m_big - mg);
+    let dv = dif(&v_full, &qv, mv) * power_bound(&gs, m_big - mv);
+    let vsup = val(&v_full, &qv, mv) * power_bound(&fs, m_big - mv);
+    let tail = sound_surface_factor(s, &(&dg * &vsup), &(&gsup * &dv)) * sum;
+    // Windows of each factor, by largest difference and by largest value.
+    let pick = |full: &[BigInt], m: usize| {
+        let k = SURFACE_WINDOW_FINAL;
+        let mut w = follow_windows(&rules, t, full, m, n, window_score, k);
+        w.extend(follow_windows(&rules, t, full, m, n, window_sup, k));
+        w.into_iter()
+            .map(|w| window_pair(&rules, t, &w, sh))
+            .collect::<Vec<_>>()
+    };
+    let gw = pick(&g_full, mg);
+    let vw = pick(&v_full, mv);
+    // G^M V^M − G^n V^n over the common denominator qg qv d^{2M} 4^sh:
+    // gF vF 4^sh − gU vU d^{2 sh}.
+    let x = BigInt::one() << (2 * sh);
+    let y = num_traits::pow(d.clone(), 2 * sh);
+    let mut best = BigInt::zero();
+    for (vf, vu) in &vw {
+        let h = hull(vf.iter().cloned().zip(vu.iter().cloned()).collect());
+        for (gf, gu) in &gw {
+            for (a, b) in gf.iter().zip(gu) {
+                let (alpha, beta) = (a * &x, b * &y);
+                for (p, q) in &h {
+                    let e = (&alpha * p - &beta * q).abs();
+                    if e > best {
+                        best = e;
+                    }
+                }
+            }
+        }
+    }
+    let den = (qg * qv * num_traits::pow(d, 2 * m_big)) << (2 * sh);
+    let lower = BigRational::new(best, den) - &tail;
+    let lower = if lower.is_negative() {
+        BigRational::zero()
+    } else {
+        lower
+    };
+    DepthReading {
+        steps,
+        deepest: Some(m_big),
+        verdict: if lower > *eps {
+            "refuted"
+        } else {
+            "inconclusive"
+        },
+        error_lower: Some(Exact(lower)),
+        error_upper: None,
+        method: "windows",
+        note: Some(format!(
+            "too large to refine whole: {} window pairs refined exactly to level {m_big} (a lower bound only)",
+            gw.len() * vw.len()
+        )),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1149,6 +1383,29 @@ mod tests {
                 let flo = full.error_lower.unwrap().0;
                 assert!(lo.is_positive() && lo * q(2, 1) >= flo, "{name}");
             }
+        }
+    }
+
+    #[test]
+    fn surface_windows_give_a_lower_bound_within_the_full_enclosure() {
+        for (name, steps) in [("chaikin", 5u64), ("dfh4", 4)] {
+            let s = preset(name).unwrap().scheme::<&str>(&[]).unwrap();
+            let field = scaled_field(&s, 2, &[q(1, 10), q(1, 10), q(1, 10)]).unwrap();
+            let eps = q(1, 1_000_000_000);
+            let tail = SoundTail::new(
+                surface_constants(&s, Mode::Sound, 8)
+                    .unwrap()
+                    .into_iter()
+                    .map(|c| c.fg.0)
+                    .collect(),
+            );
+            let sum = (1..=8).filter_map(|k| tail.sharp_tail(k, 0)).min();
+            let full = measure_surface_reading(&s, &field, sum.as_ref(), steps, &eps, 1 << 12);
+            let win = windowed_surface_reading(&s, &field, steps, &eps);
+            assert_eq!((full.method, win.method), ("full", "windows"), "{name}");
+            let lo = win.error_lower.unwrap().0;
+            assert!(lo.is_positive(), "{name}");
+            assert!(lo <= full.error_upper.unwrap().0, "{name}");
         }
     }
 
