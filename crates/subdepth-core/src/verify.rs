@@ -562,7 +562,7 @@ pub const SURFACE_WINDOW_LEVELS: usize = 6;
 /// Windows per factor and score of a surface reading.
 pub const SURFACE_WINDOW_FINAL: usize = 2;
 /// The deepest depth measured in windows (exact numbers grow with the level).
-pub const MAX_WINDOW_STEPS: u64 = 400;
+pub const MAX_WINDOW_STEPS: u64 = 200;
 
 /// Rule (1) once on a non-periodic window of integer numerators: `2 (w − t)` values.
 fn window_step(rules: &[Vec<BigInt>; 2], t: usize, v: &[BigInt]) -> Vec<BigInt> {
