@@ -6,9 +6,9 @@ use clap::{Args, ValueEnum};
 use subdepth_core::Mode;
 use subdepth_core::depth::Rounding;
 use subdepth_core::depth_request::{DepthReport, DepthRequest, PolygonInput};
-use subdepth_core::polygon::Norm;
+use subdepth_core::polygon::{Closure, Norm};
 
-use crate::args::{ModeArg, SchemeArgs};
+use crate::args::{ClosedArg, ModeArg, SchemeArgs};
 use crate::output::{print_json, print_scheme};
 use crate::progress::drive;
 
@@ -68,9 +68,18 @@ pub(crate) struct DepthArgs {
     /// blank lines.
     #[arg(long, value_name = "FILE")]
     pub(crate) polygon: Option<PathBuf>,
-    /// The polygon is closed (β also measures the closing edge).
-    #[arg(long)]
-    pub(crate) closed: bool,
+    /// The polygon is closed: β also measures the closing edge. For a grid (--surface) bare
+    /// --closed closes both directions; `rows` closes every row (each block of the file),
+    /// `cols` every column (the last block joins the first). Only with --polygon.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "WHICH",
+        num_args = 0..=1,
+        default_missing_value = "both",
+        requires = "polygon"
+    )]
+    pub(crate) closed: Option<ClosedArg>,
     /// The norm on R^N for polygon differences.
     #[arg(long, value_enum, default_value_t = NormArg::Max)]
     pub(crate) norm: NormArg,
@@ -115,13 +124,15 @@ impl DepthArgs {
             beta: self.beta.clone(),
             betas: None,
             polygon: polygon.as_ref().map(|p| PolygonInput::Text(p.1.clone())),
-            closed: self.closed,
+            closed: self.closed.unwrap_or_default().into(),
             norm: Some(self.norm.into()),
             eps: self.eps.clone(),
             k0: Some(self.k0),
             mode: Some(self.mode.into()),
             surface: self.surface,
             rounding: Some(self.rounding.into()),
+            // Paper-mode cells are checked on the given polygon and the worst cases.
+            check: Some(true),
         };
         // Name the file in polygon errors.
         if let Some((name, _)) = &polygon {
@@ -160,7 +171,16 @@ fn print_human(r: &DepthReport) {
     }
     println!("γ (Theorem 1) = {} ≈ {:.6}", r.gamma, r.gamma.value());
     match &r.betas {
-        Some(b) => println!("β1, β2, β3 = {}, {}, {}", b[0], b[1], b[2]),
+        Some(b) => println!(
+            "β1, β2, β3 = {}, {}, {}{}",
+            b[0],
+            b[1],
+            b[2],
+            match r.closed {
+                Closure::None => String::new(),
+                c => format!(" (closed: {c}, wrap-around edges measured)"),
+            }
+        ),
         None => println!("β = {} ≈ {:.6}", r.beta, r.beta.value()),
     }
     let pre = match (r.surface, r.mode) {
@@ -182,8 +202,13 @@ fn print_human(r: &DepthReport) {
     for row in &r.rows {
         print!("{:>4}  {:>10.5}", row.k0, row.constant.value());
         for c in &row.depths {
+            let mark = match c.check.as_ref().map(|x| x.verdict.as_str()) {
+                Some("not a bound") => " ✗",
+                Some(_) => " ✓",
+                None => "",
+            };
             let cell = match (r.mode, c.k, c.steps) {
-                (Mode::Paper, Some(k), Some(s)) => format!("{k} ({s} steps)"),
+                (Mode::Paper, Some(k), Some(s)) => format!("{k} ({s} steps){mark}"),
                 (_, Some(k), _) => format!("{k}"),
                 _ => {
                     none = true;
@@ -198,5 +223,28 @@ fn print_human(r: &DepthReport) {
         println!(
             "no depth: the row's constants never drop below 1, so these constants give no bound."
         );
+    }
+    if r.mode == Mode::Paper {
+        println!(
+            "✗ = not a bound: a real input refined exactly has ‖F^∞ − F^steps‖∞ > ε; ✓ = holds on the worst-case input of its row; unmarked = not decided (paper depths are not theorems)."
+        );
+        for row in &r.rows {
+            for c in &row.depths {
+                let Some(x) = c.check.as_ref().filter(|x| x.verdict == "not a bound") else {
+                    continue;
+                };
+                let lower = x.error_lower.as_ref().map_or(0.0, |e| e.value());
+                println!(
+                    "  k0 = {}, ε = {}: {} steps are NOT enough: {} refined to level {} has error ≥ {:.3e}; proof: {}",
+                    row.k0,
+                    c.eps,
+                    c.steps.unwrap_or(0),
+                    x.input,
+                    x.deepest,
+                    lower,
+                    x.proof.as_deref().unwrap_or("-")
+                );
+            }
+        }
     }
 }

@@ -8,10 +8,23 @@
 //! ```
 //!
 //! `beta` may be replaced by `polygon`: a curve as points `[["0","0"],["1","0"],…]`, a surface as
-//! a grid `[[["0","0","0"],…],…]`, or the text of a polygon file (see [`crate::polygon`]); with
-//! `closed: true` a curve also measures `p_0 − p_{n−1}`, and `norm` is `"max"` (default) or
-//! `"euclidean"`. For a surface, `beta` sets `β1 = β2 = β3`, or `betas: ["b1","b2","b3"]` gives
-//! them separately.
+//! a grid `[[["0","0","0"],…],…]`, or the text of a polygon file (see [`crate::polygon`]); and
+//! `norm` is `"max"` (default) or `"euclidean"`. For a surface, `beta` sets `β1 = β2 = β3`, or
+//! `betas: ["b1","b2","b3"]` gives them separately.
+//!
+//! `closed` ([`Closure`]) says which wrap-around edges β measures: `true` or `"both"` (a closed
+//! curve, `p_0 − p_{n−1}`; a grid closed in both directions), `false` or `"none"` (default), and
+//! for grids `"rows"` (every row, i.e. every block of the file or inner list of `polygon`, is
+//! closed: `p_{i,0} − p_{i,n−1}`) or `"cols"` (every column is closed: the last row joins the
+//! first, `p_{0,j} − p_{m−1,j}`). It only applies to a `polygon`: with `beta`/`betas` given,
+//! or `"rows"`/`"cols"` on a curve, the request is refused rather than the flag ignored.
+//!
+//! The sound bound holds for every closure: eq. (5) is the same local rule on a periodic
+//! direction (indices mod the period), the difference fields `Δ^1`, `Δ^2` of a periodic grid
+//! still evolve by `S_b ⊗ S_a` and `S_a ⊗ S_b` (their norms on periodic sequences are at most
+//! the norms on all bounded sequences, `F_k G_k`), and the step identity of
+//! [`crate::bounds::sound_surface_factor`] is local; what changes is that `β1`, `β2` must
+//! include the wrap-around differences, as [`crate::polygon::grid_betas`] does here.
 //!
 //! The report:
 //!
@@ -23,6 +36,20 @@
 //! `steps` is the number of refinement steps: `k · k0` in paper mode (where `k` counts blocks of
 //! `k0` steps, Theorem 3/6), `k` in sound mode. `k` and `steps` are `null` where no depth exists
 //! (the row's constants never drop below 1).
+//!
+//! # Paper-mode cells checked on real inputs
+//!
+//! Paper-mode depths are often not bounds (Theorem 2 itself fails, not only its rounding). With
+//! `"check": true` (the CLI's `depth` sets it), every paper-mode cell that can be checked gets
+//! a `check` object ([`CellCheck`]): its `steps` are measured, exactly, on
+//! the given polygon (curves, if one was given) and on the worst-case input of its row
+//! ([`crate::worst_case`]: the polygon scaled to `‖Δf^0‖ = β`, or the rank-one field scaled to
+//! `β1, β2, β3`), refined up to 10 levels past the depth with at most 2^12 points, with the
+//! rigorous enclosure of `‖F^∞ − F^n‖∞` of [`crate::measure::limit_interval`]. The verdict is
+//! `"not a bound"` when some input's error provably exceeds ε (with `proof`: how to get the
+//! refuting input) or `"holds on the worst case"` when the worst-case input's error is provably
+//! within ε; cells that cannot be decided have no `check`. Sound-mode cells never have one
+//! (they are theorems).
 //!
 //! ```
 //! use subdepth_core::depth_request::DepthRequest;
@@ -45,8 +72,9 @@ use crate::convolution::JobStatus;
 use crate::depth::{Rounding, SoundTail, paper_depth};
 use crate::exact::Exact;
 use crate::polygon::{
-    Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
+    Closure, Norm, PolygonData, PolygonError, curve_beta, grid_betas, parse_curve, parse_polygon,
 };
+use crate::refine::Polygon;
 use crate::request::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec, parse_num};
 
 /// A control polygon given inline.
@@ -76,8 +104,9 @@ pub struct DepthRequest {
     pub betas: Option<Vec<String>>,
     /// The control polygon or grid to measure β from.
     pub polygon: Option<PolygonInput>,
-    /// A closed curve (β also measures the closing edge).
-    pub closed: bool,
+    /// Which wrap-around edges β measures (module docs): `true`/`"both"`, `false`/`"none"`,
+    /// `"rows"`, `"cols"`.
+    pub closed: Closure,
     /// The norm on `R^N` (default max).
     pub norm: Option<Norm>,
     /// The tolerances ε (exact expressions, each `> 0`).
@@ -90,6 +119,28 @@ pub struct DepthRequest {
     pub surface: bool,
     /// Paper mode's rounding (default nearest).
     pub rounding: Option<Rounding>,
+    /// Paper mode: check each cell on real inputs (module docs); default off (it refines
+    /// polygons exactly, which takes a moment).
+    pub check: Option<bool>,
+}
+
+/// A paper-mode cell measured on a real input (module docs).
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct CellCheck {
+    /// `"not a bound"` or `"holds on the worst case"`.
+    pub verdict: String,
+    /// What was refined, in words.
+    pub input: String,
+    /// The deepest level refined.
+    pub deepest: usize,
+    /// Lower end of the enclosure of `‖F^∞ − F^steps‖∞` (when known).
+    pub error_lower: Option<Exact>,
+    /// Upper end of the enclosure.
+    pub error_upper: Option<Exact>,
+    /// For `"not a bound"`: the command that writes the refuting input (or says it is the
+    /// given polygon).
+    pub proof: Option<String>,
 }
 
 /// One cell: the depth for one ε.
@@ -103,6 +154,13 @@ pub struct DepthCell {
     pub k: Option<u64>,
     /// Refinement steps (`k · k0` in paper mode, `k` in sound mode), or `null`.
     pub steps: Option<u64>,
+    /// Paper mode with `check`: the cell measured on real inputs (module docs); absent when
+    /// not checked or undecided.
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip_serializing_if = "Option::is_none", default)
+    )]
+    pub check: Option<CellCheck>,
 }
 
 /// One row `k0` of a depth table.
@@ -129,6 +187,8 @@ pub struct DepthReport {
     pub rounding: Option<Rounding>,
     /// Surfaces or curves.
     pub surface: bool,
+    /// The closure β was measured with (`false` when β was given directly).
+    pub closed: Closure,
     /// The scheme, exactly.
     pub scheme: SchemeInfo,
     /// What `k` counts: `"blocks of k0 steps"` (paper) or `"refinement steps"` (sound).
@@ -191,6 +251,12 @@ impl DepthRequest {
             }
         };
         let poly_err = |e: PolygonError| RequestError::Invalid(e.to_string());
+        if self.polygon.is_none() && self.closed != Closure::None {
+            return Err(RequestError::Invalid(format!(
+                "closed ({}) changes how β is measured from a polygon; with beta or betas given it would change nothing: give polygon or drop closed",
+                self.closed
+            )));
+        }
         if let Some(b) = &self.beta {
             let b = check(parse_num("beta", b)?)?;
             return Ok(if self.surface {
@@ -231,12 +297,23 @@ impl DepthRequest {
             ),
         };
         match (data, self.surface) {
-            (PolygonData::Curve(p), false) => Ok(Betas::Curve(
-                curve_beta(&p, self.closed, norm).map_err(poly_err)?,
-            )),
-            (PolygonData::Grid(g), true) => {
-                Ok(Betas::Surface(grid_betas(&g, norm).map_err(poly_err)?))
+            (PolygonData::Curve(p), false) => {
+                let closed = match self.closed {
+                    Closure::None => false,
+                    Closure::Both => true,
+                    c => {
+                        return Err(RequestError::Invalid(format!(
+                            "closed: '{c}' names a direction of a surface grid; a curve is closed with true (or \"both\"), open with false"
+                        )));
+                    }
+                };
+                Ok(Betas::Curve(
+                    curve_beta(&p, closed, norm).map_err(poly_err)?,
+                ))
             }
+            (PolygonData::Grid(g), true) => Ok(Betas::Surface(
+                grid_betas(&g, self.closed, norm).map_err(poly_err)?,
+            )),
             (PolygonData::Curve(_), true) => Err(RequestError::Invalid(
                 "a surface needs a grid: rows of points separated by blank lines".into(),
             )),
@@ -267,6 +344,12 @@ impl DepthRequest {
             eps.push((e.trim().to_string(), v));
         }
         let betas = self.betas()?;
+        let check = mode == Mode::Paper && self.check.unwrap_or(false);
+        let user_curve = if check && !self.surface {
+            self.curve_polygon()?
+        } else {
+            None
+        };
         let which = if self.surface {
             Which::Surface
         } else {
@@ -277,12 +360,24 @@ impl DepthRequest {
             job,
             scheme,
             info,
+            closed: self.closed,
             mode,
             k0,
             eps,
             betas,
             rounding: self.rounding.unwrap_or_default(),
+            check: check.then_some(PaperCheck { user_curve }),
         })
+    }
+
+    /// The given curve as a polygon to refine (exact), if `polygon` is a curve.
+    fn curve_polygon(&self) -> Result<Option<Polygon<BigRational>>, RequestError> {
+        let pts = match &self.polygon {
+            Some(PolygonInput::Text(t)) => parse_curve(t).ok(),
+            Some(PolygonInput::Curve(p)) => Some(parse_points(p)?),
+            _ => None,
+        };
+        Ok(pts.and_then(|p| Polygon::new(p, self.closed == Closure::Both).ok()))
     }
 
     /// Computes the report to the end.
@@ -298,12 +393,22 @@ pub struct DepthJob {
     job: ConstantsJob,
     scheme: crate::scheme::Scheme,
     info: SchemeInfo,
+    closed: Closure,
     mode: Mode,
     k0: usize,
     eps: Vec<(String, BigRational)>,
     betas: Betas,
     rounding: Rounding,
+    check: Option<PaperCheck>,
 }
+
+/// What the paper-mode cell check measures besides the worst cases.
+struct PaperCheck {
+    user_curve: Option<Polygon<BigRational>>,
+}
+
+/// Points at the deepest level of a paper-mode cell check.
+const CHECK_POINTS: usize = 1 << 12;
 
 impl DepthJob {
     /// Advances the constants walk by at most `budget` class nodes.
@@ -320,13 +425,120 @@ impl DepthJob {
         build_report(
             &self.scheme,
             self.info,
+            self.closed,
             self.mode,
             self.k0,
             &self.eps,
             &self.betas,
             self.rounding,
+            self.check.as_ref(),
             &c,
         )
+    }
+}
+
+/// The scheme as command-line arguments (for the `proof` of a [`CellCheck`]).
+fn scheme_args(info: &SchemeInfo) -> String {
+    match &info.name {
+        Some(n) => {
+            let mut s = format!("--scheme {n}");
+            for (k, v) in &info.params {
+                s.push_str(&format!(" --param {k}={v}"));
+            }
+            s
+        }
+        None => format!(
+            "--a0 \"{}\" --a1 \"{}\"",
+            info.a0.join(", "),
+            info.a1.join(", ")
+        ),
+    }
+}
+
+/// Checks one paper-mode cell (module docs).
+#[allow(clippy::too_many_arguments)]
+fn check_cell(
+    scheme: &crate::scheme::Scheme,
+    info: &SchemeInfo,
+    pc: &PaperCheck,
+    betas: &Betas,
+    k0: usize,
+    steps: u64,
+    eps_text: &str,
+    eps: &BigRational,
+) -> Option<CellCheck> {
+    use crate::verify::{DepthReading, measure_reading, measure_surface_reading, scaled_field};
+    let mk = |r: &DepthReading, verdict: &str, input: String, proof: Option<String>| CellCheck {
+        verdict: verdict.into(),
+        input,
+        deepest: r.deepest.unwrap_or(0),
+        error_lower: r.error_lower.clone(),
+        error_upper: r.error_upper.clone(),
+        proof,
+    };
+    match betas {
+        Betas::Curve(beta) => {
+            if let Some(p) = &pc.user_curve {
+                let r = measure_reading(scheme, p, steps, eps, CHECK_POINTS);
+                if r.verdict == "refuted" {
+                    return Some(mk(
+                        &r,
+                        "not a bound",
+                        "the given polygon".into(),
+                        Some(format!(
+                            "the given polygon itself: subdepth refine {} --polygon FILE --levels {}{} --exact --json",
+                            scheme_args(info),
+                            r.deepest.unwrap_or(0),
+                            if p.closed { " --closed" } else { "" }
+                        )),
+                    ));
+                }
+            }
+            let w = crate::worst_case::worst_polygon(scheme, k0).ok()?;
+            let poly = crate::worst_case::scaled(&w.polygon, beta);
+            let r = measure_reading(scheme, &poly, steps, eps, CHECK_POINTS);
+            let input = format!("the worst-case closed polygon of k0 = {k0}, scaled to β");
+            match r.verdict {
+                "refuted" => Some(mk(
+                    &r,
+                    "not a bound",
+                    input,
+                    Some(format!(
+                        "subdepth verify {} --k0 {k0} --beta {} --eps {eps_text} --emit-polygon FILE",
+                        scheme_args(info),
+                        crate::expr::format_exact(beta)
+                    )),
+                )),
+                "holds" => Some(mk(&r, "holds on the worst case", input, None)),
+                _ => None,
+            }
+        }
+        Betas::Surface(bs) => {
+            let field = scaled_field(scheme, k0, bs).ok()?;
+            let fg: Vec<BigRational> = crate::constants::surface_constants(scheme, Mode::Sound, 8)
+                .ok()?
+                .into_iter()
+                .map(|c| c.fg.0)
+                .collect();
+            let tail = SoundTail::new(fg);
+            let sum = (1..=8).filter_map(|k| tail.sharp_tail(k, 0)).min();
+            let r = measure_surface_reading(scheme, &field, sum.as_ref(), steps, eps, CHECK_POINTS);
+            let input =
+                format!("the rank-one worst-case closed grid of k0 = {k0}, scaled to β1, β2, β3");
+            match r.verdict {
+                "refuted" => Some(mk(
+                    &r,
+                    "not a bound",
+                    input,
+                    Some(format!(
+                        "subdepth verify {} --surface --k0 {k0} --emit-polygon FILE (the grid of k0 = {k0}; scale it to β1, β2, β3)",
+                        scheme_args(info)
+                    )),
+                )),
+                "holds" => Some(mk(&r, "holds on the worst case", input, None)),
+                _ => None,
+            }
+        }
     }
 }
 
@@ -334,11 +546,13 @@ impl DepthJob {
 fn build_report(
     scheme: &crate::scheme::Scheme,
     info: SchemeInfo,
+    closed: Closure,
     mode: Mode,
     k0: usize,
     eps: &[(String, BigRational)],
     betas: &Betas,
     rounding: Rounding,
+    check: Option<&PaperCheck>,
     c: &Constants,
 ) -> Result<DepthReport, RequestError> {
     let g = gamma(scheme);
@@ -383,10 +597,17 @@ fn build_report(
                     .iter()
                     .map(|(text, v)| {
                         let k = paper_depth(&prefactor, d, v, rounding).map_err(err)?;
+                        let steps = k.map(|k| k * k0 as u64);
                         Ok(DepthCell {
                             eps: text.clone(),
                             k,
-                            steps: k.map(|k| k * k0 as u64),
+                            steps,
+                            check: match (check, steps) {
+                                (Some(pc), Some(n)) => {
+                                    check_cell(scheme, &info, pc, betas, k0, n, text, v)
+                                }
+                                _ => None,
+                            },
                         })
                     })
                     .collect::<Result<Vec<_>, RequestError>>()?;
@@ -417,6 +638,7 @@ fn build_report(
                             eps: text.clone(),
                             k: *n,
                             steps: *n,
+                            check: None,
                         })
                         .collect(),
                 })
@@ -428,6 +650,7 @@ fn build_report(
         mode,
         rounding: (mode == Mode::Paper).then_some(rounding),
         surface,
+        closed,
         scheme: info,
         k_counts: match mode {
             Mode::Paper => "blocks of k0 steps".into(),
