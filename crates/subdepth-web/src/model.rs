@@ -231,7 +231,7 @@ impl Settings {
                         .collect(),
                 )
             }),
-            closed: from_polygon && self.closed,
+            closed: (from_polygon && self.closed).into(),
             eps: self.eps_list(),
             k0: Some(self.k0),
             mode: Some(mode),
