@@ -136,31 +136,41 @@ proptest! {
     }
 }
 
-/// Exact ties between thousands of classes, with integers past i128, force the exact
-/// big-integer fallback after the f64 pass.
+/// Exact ties between thousands of classes, with integers past i128: up to 4096 tied
+/// candidates are re-computed exactly along their common prefixes; more force an exact
+/// wide-integer walk after the f64 pass, in 256-bit integers while they provably suffice and
+/// big integers past that.
 #[test]
-fn ties_beyond_i128_fall_back_to_exact_big_integers() {
+fn ties_beyond_i128_fall_back_to_exact_wide_integers() {
     // Positive entries with equal even and odd sums: every class of every level has the same
     // absolute sum, so all 2^k classes are candidates; the numerators make the walk's integer
-    // bound exceed i128.
-    let (a, b) = (BigInt::from(1_000_003), BigInt::from(1_000_033));
+    // bound exceed i128 (k = 13: about 2^229, inside 256 bits; k = 15: 2^264, past them).
+    let (a, b) = (BigInt::from(100_003), BigInt::from(100_033));
     let den = BigInt::from(3) * (&a + &b);
     let d: Vec<BigRational> = [&a, &b, &b, &a]
         .iter()
         .map(|n| BigRational::new((*n).clone(), den.clone()))
         .collect();
-    let k = 11;
-    let mut job = NormsJob::new(std::slice::from_ref(&d), k);
-    assert_eq!(job.backend(), Backend::FloatThenExact);
-    while job.step(1000) != JobStatus::Done {}
-    assert_eq!(job.backend(), Backend::BigInt);
-    let reference = sup_reference_levels(&d, k);
-    for l in job.result().unwrap() {
-        assert_eq!(l.sup[0], reference[l.k - 1], "level {}", l.k);
-        // Every class sums to ((a + b)/den)^k = 3^-k.
-        assert_eq!(
-            l.sup[0],
-            BigRational::new(1.into(), BigInt::from(3).pow(l.k as u32))
-        );
+    for (k, backend) in [
+        (11, Backend::FloatThenExact),
+        (13, Backend::Wide),
+        (15, Backend::BigInt),
+    ] {
+        let mut job = NormsJob::new(std::slice::from_ref(&d), k);
+        assert_eq!(job.backend(), Backend::FloatThenExact);
+        while job.step(1000) != JobStatus::Done {}
+        assert_eq!(job.backend(), backend, "k = {k}");
+        // The slow reference where it is quick; the closed form everywhere.
+        let reference = sup_reference_levels(&d, k.min(11));
+        for l in job.result().unwrap() {
+            if let Some(r) = reference.get(l.k - 1) {
+                assert_eq!(&l.sup[0], r, "level {}", l.k);
+            }
+            // Every class sums to ((a + b)/den)^k = 3^-k.
+            assert_eq!(
+                l.sup[0],
+                BigRational::new(1.into(), BigInt::from(3).pow(l.k as u32))
+            );
+        }
     }
 }
