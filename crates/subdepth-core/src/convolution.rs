@@ -273,23 +273,52 @@ impl ExactScalar for BigInt {
     }
 }
 
-/// One step of the class recursion: `(T_e w)_q = Σ_p d_{e+2q−p} w_p`.
-fn apply<T: Scalar>(e: usize, d: &[T], w: &[T], out: &mut Vec<T>) {
+/// A mask prepared for [`apply`]: its even- and odd-indexed coefficients, each without its
+/// leading and trailing zeros (interpolatory masks are half zeros).
+#[derive(Clone, Debug)]
+struct Prepared<T> {
+    /// `d.len()`.
+    len: usize,
+    /// `parts[π] = (j0, [d_{2j+π} for j = j0, j0 + 1, …])`.
+    parts: [(usize, Vec<T>); 2],
+}
+
+impl<T: Scalar> Prepared<T> {
+    fn new(d: Vec<T>, zero: impl Fn(&T) -> bool) -> Self {
+        let part = |pi: usize| {
+            let c: Vec<&T> = d.iter().skip(pi).step_by(2).collect();
+            let first = c.iter().position(|x| !zero(x)).unwrap_or(c.len());
+            let last = c.iter().rposition(|x| !zero(x)).map_or(first, |i| i + 1);
+            (first, c[first..last].iter().map(|x| (*x).clone()).collect())
+        };
+        Prepared {
+            len: d.len(),
+            parts: [part(0), part(1)],
+        }
+    }
+}
+
+/// One step of the class recursion: `(T_e w)_q = Σ_p d_{e+2q−p} w_p`, as one
+/// `out[q] += d_{e+2q−p} w_p` sweep over `q` per `p` (the coefficients of one parity are
+/// contiguous; each `out[q]` is still a plain sum of its products).
+fn apply<T: Scalar>(e: usize, d: &Prepared<T>, w: &[T], out: &mut Vec<T>) {
     out.clear();
-    let (ld, lw) = (d.len(), w.len());
+    let (ld, lw) = (d.len, w.len());
     if ld == 0 || lw == 0 || lw + ld - 2 < e {
         return;
     }
     let n = (lw + ld - 2 - e) / 2 + 1;
-    for q in 0..n {
-        let s = e + 2 * q;
-        let p_lo = s.saturating_sub(ld - 1);
-        let p_hi = (lw - 1).min(s);
-        let mut acc = T::default();
-        for (dv, wv) in d[s - p_hi..=s - p_lo].iter().rev().zip(&w[p_lo..=p_hi]) {
-            T::mul_add(&mut acc, dv, wv);
+    out.resize(n, T::default());
+    for (p, wp) in w.iter().enumerate() {
+        // e + 2q − p = 2j + π with t = p − e ≥ −1: π = t mod 2 and q = j + (t + π)/2.
+        let t1 = p + 1 - e; // t + 1 ≥ 0
+        let pi = 1 - (t1 & 1);
+        let shift = (t1 + pi - 1) / 2;
+        let (j0, part) = &d.parts[pi];
+        let start = shift + j0;
+        for (o, dv) in out[start..start + part.len()].iter_mut().zip(part) {
+            T::mul_add(o, dv, wp);
         }
-        out.push(acc);
     }
 }
 
@@ -335,7 +364,7 @@ impl<T: Scalar> Walk<T> {
     /// Visits up to `budget` nodes; `visit(level, path, vectors)`. Returns true when finished.
     fn run<V: FnMut(usize, u64, &[Vec<T>])>(
         &mut self,
-        masks: &[Vec<T>],
+        masks: &[Prepared<T>],
         mut budget: u64,
         visit: &mut V,
     ) -> bool {
@@ -585,7 +614,7 @@ fn split_level(k_max: usize) -> usize {
 /// One walk over levels `1..=k_max`: the top `split` levels, then the subtrees below each
 /// class of level `split` in depth-first order, one at a time or several in parallel.
 struct Phase<A: Acc> {
-    masks: Vec<Vec<A::T>>,
+    masks: Vec<Prepared<A::T>>,
     k_max: usize,
     split: usize,
     cap: usize,
@@ -599,9 +628,9 @@ struct Phase<A: Acc> {
 }
 
 impl<A: Acc> Phase<A> {
-    fn new(masks: Vec<Vec<A::T>>, k_max: usize, acc: A) -> Self {
+    fn new(masks: Vec<Prepared<A::T>>, k_max: usize, acc: A) -> Self {
         let split = split_level(k_max);
-        let cap = masks.iter().map(Vec::len).max().unwrap_or(1) + 2;
+        let cap = masks.iter().map(|m| m.len).max().unwrap_or(1) + 2;
         let unit = vec![vec![A::T::unit()]; masks.len()];
         let (top, roots) = if split == 0 {
             (None, vec![(0, unit)])
@@ -713,7 +742,7 @@ impl<A: Acc> Phase<A> {
 #[cfg(not(target_arch = "wasm32"))]
 fn run_parallel<A: Acc>(
     walks: &[std::sync::Mutex<Option<(Walk<A::T>, A)>>],
-    masks: &[Vec<A::T>],
+    masks: &[Prepared<A::T>],
     threads: usize,
 ) {
     let next = AtomicUsize::new(0);
@@ -739,7 +768,7 @@ fn run_parallel<A: Acc>(
 #[cfg(target_arch = "wasm32")]
 fn run_parallel<A: Acc>(
     walks: &[std::sync::Mutex<Option<(Walk<A::T>, A)>>],
-    masks: &[Vec<A::T>],
+    masks: &[Prepared<A::T>],
     _threads: usize,
 ) {
     for slot in walks {
@@ -780,11 +809,13 @@ impl IntMask {
         let [a, b] = s;
         a.max(b)
     }
-    fn to<T: ExactScalar>(&self) -> Vec<T> {
-        self.coeffs
+    fn to<T: ExactScalar>(&self) -> Prepared<T> {
+        let c = self
+            .coeffs
             .iter()
             .map(|c| T::from_big(c).expect("bound checked"))
-            .collect()
+            .collect();
+        Prepared::new(c, |x| *x == T::default())
     }
 }
 
@@ -806,11 +837,12 @@ fn ratio(n: BigInt, d: &BigInt, k: usize) -> BigRational {
 /// Exact class vector of `mask` at level `k` for residue `r` (bits of `r`: `e_1` lowest), as
 /// integers over `denom^k`.
 fn class_ints(m: &IntMask, k: usize, r: u64) -> Vec<BigInt> {
+    let d = m.to::<BigInt>();
     let mut w = vec![BigInt::one()];
     let mut out = Vec::new();
     for level in 0..k {
         let e = ((r >> level) & 1) as usize;
-        apply(e, &m.coeffs, &w, &mut out);
+        apply(e, &d, &w, &mut out);
         std::mem::swap(&mut w, &mut out);
     }
     w
@@ -838,7 +870,7 @@ pub fn class_coefficients(mask: &[BigRational], k: usize, r: u64) -> Vec<BigRati
 /// The exact class norms (integers over `denom^k`) of every mask at the classes `wanted`
 /// (`(level, residue)`), by one walk through their common prefixes only.
 fn exact_norms_at<T: ExactScalar>(
-    masks: &[Vec<T>],
+    masks: &[Prepared<T>],
     wanted: &HashSet<(usize, u64)>,
 ) -> HashMap<(usize, u64), Vec<BigInt>> {
     let mut needed = HashSet::new();
@@ -1085,7 +1117,7 @@ impl NormsJob {
         };
         let m = masks
             .iter()
-            .map(|m| m.iter().map(crate::exact::to_f64).collect())
+            .map(|m| Prepared::new(m.iter().map(crate::exact::to_f64).collect(), |x| *x == 0.0))
             .collect();
         Stage::Float(Phase::new(m, k_max, acc))
     }
@@ -1100,7 +1132,7 @@ impl NormsJob {
                 Stage::Wide(Phase::new(m, k_max, acc), partial),
             )
         } else {
-            let m = ints.iter().map(|m| m.coeffs.clone()).collect();
+            let m = ints.iter().map(IntMask::to::<BigInt>).collect();
             let acc = ExactAcc::new(ints.len(), k_max);
             (
                 Backend::BigInt,
@@ -1240,10 +1272,11 @@ impl NormsJob {
             }
         }
         let exact = if fits(&self.ints, self.k_max, 254) {
-            let masks: Vec<Vec<I256>> = self.ints.iter().map(IntMask::to::<I256>).collect();
+            let masks: Vec<Prepared<I256>> = self.ints.iter().map(IntMask::to::<I256>).collect();
             exact_norms_at(&masks, &wanted)
         } else {
-            let masks: Vec<Vec<BigInt>> = self.ints.iter().map(|m| m.coeffs.clone()).collect();
+            let masks: Vec<Prepared<BigInt>> =
+                self.ints.iter().map(IntMask::to::<BigInt>).collect();
             exact_norms_at(&masks, &wanted)
         };
         // Ties go to the class the depth-first walk meets first (the lowest bit-reversed path).
@@ -1369,7 +1402,7 @@ mod tests {
                 Stage::Wide(Phase::new(m, k, ExactAcc::new(masks.len(), k)), Vec::new())
             }
             Backend::BigInt => {
-                let m = ints.iter().map(|m| m.coeffs.clone()).collect();
+                let m = ints.iter().map(IntMask::to::<BigInt>).collect();
                 Stage::Big(Phase::new(m, k, ExactAcc::new(masks.len(), k)), Vec::new())
             }
             Backend::Int128 => return job,
@@ -1451,8 +1484,8 @@ mod tests {
             let k = 12;
             let ints = vec![IntMask::new(&mask)];
             let model = error_model(std::slice::from_ref(&mask), &ints, k);
-            let fm: Vec<Vec<f64>> = vec![mask.iter().map(crate::exact::to_f64).collect()];
-            let bm: Vec<Vec<BigInt>> = vec![ints[0].coeffs.clone()];
+            let fm = vec![Prepared::new(mask.iter().map(crate::exact::to_f64).collect(), |x| *x == 0.0)];
+            let bm = vec![ints[0].to::<BigInt>()];
             let mut floats = HashMap::new();
             let mut w = Walk::new(vec![vec![1.0]], 0, 0, k, 10);
             w.run(&fm, u64::MAX, &mut |l, p, v| { floats.insert((l, p), l1(&v[0])); });
