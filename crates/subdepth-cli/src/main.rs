@@ -24,10 +24,7 @@ fn main() -> ExitCode {
                 let _ = e.print();
                 return ExitCode::SUCCESS;
             }
-            // One line on stderr: the first line of clap's message.
-            let text = e.to_string();
-            let first = text.lines().next().unwrap_or("error: invalid arguments");
-            eprintln!("{first}");
+            eprintln!("{}", one_line(&e.to_string()));
             return ExitCode::from(2);
         }
     };
@@ -40,7 +37,36 @@ fn main() -> ExitCode {
     }
 }
 
+/// Clap's message as one line: its first paragraph (what is wrong, the missing arguments, the
+/// possible values), without the usage and help hints.
+fn one_line(text: &str) -> String {
+    let mut parts: Vec<&str> = Vec::new();
+    for line in text.lines() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with("Usage:") || line.starts_with("For more information")
+        {
+            if parts.is_empty() {
+                continue;
+            }
+            break;
+        }
+        parts.push(line);
+    }
+    let mut msg = parts.join(" ");
+    if msg.is_empty() {
+        msg = "error: invalid arguments".to_string();
+    }
+    // A preset or two hand-typed rules: say both ways.
+    if msg.contains("required arguments were not provided") && msg.contains("--scheme") {
+        msg.push_str(" (or --a0 and --a1)");
+    }
+    msg
+}
+
 fn run(cli: args::Cli) -> Result<(), String> {
+    if let Some(n) = cli.threads {
+        subdepth_core::convolution::set_default_threads(n as usize);
+    }
     match cli.command {
         args::Command::Schemes(a) => schemes_cmd::run(&a),
         args::Command::Constants(a) => constants_cmd::run(&a),

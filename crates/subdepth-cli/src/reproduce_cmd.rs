@@ -4,6 +4,7 @@ use clap::Args;
 use subdepth_core::reproduce::{TableReport, reproduce};
 
 use crate::output::print_json;
+use crate::progress::Progress;
 
 /// Arguments of `reproduce`.
 #[derive(Args, Debug)]
@@ -17,7 +18,14 @@ pub(crate) struct ReproduceArgs {
 }
 
 pub(crate) fn run(a: &ReproduceArgs) -> Result<(), String> {
-    let tables = reproduce(a.table);
+    let which: Vec<u32> = a.table.map_or_else(|| (1..=12).collect(), |t| vec![t]);
+    let mut bar = Progress::new("reproducing tables", which.len() as u64);
+    let mut tables = Vec::new();
+    for t in which {
+        tables.extend(reproduce(Some(t)));
+        bar.inc(1);
+    }
+    bar.finish();
     if a.json {
         let v = serde_json::json!({ "tables": tables });
         return print_json(&v);

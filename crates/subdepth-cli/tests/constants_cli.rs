@@ -146,6 +146,22 @@ fn invalid_input_is_one_clear_line_with_status_2() {
     assert_one_line_error(&["constants"], "required");
 }
 
+/// Clap's errors keep what they say is missing or possible, still on one line.
+#[test]
+fn argument_errors_name_what_is_missing_and_possible() {
+    assert_one_line_error(&["constants"], "--scheme");
+    assert_one_line_error(&["constants"], "--a0 and --a1");
+    assert_one_line_error(
+        &["constants", "--scheme", "chaikin", "--mode", "foo"],
+        "[possible values: sound, paper]",
+    );
+    assert_one_line_error(&["constants", "--a0", "1/2, 1/2"], "--a1");
+    assert_one_line_error(
+        &["constants", "--scheme", "chaikin", "--threads", "0"],
+        "--threads",
+    );
+}
+
 #[test]
 fn padding_is_explicit() {
     let (code, out, _) = run(&[
