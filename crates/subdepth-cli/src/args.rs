@@ -11,8 +11,8 @@ use subdepth_core::request::{ParamValue, SchemeSpec};
 pub(crate) struct Cli {
     #[command(subcommand)]
     pub(crate) command: Command,
-    /// Threads for the residue-class walks (default: every core, or RAYON_NUM_THREADS /
-    /// SUBDEPTH_THREADS when set). Results are the same for every count.
+    /// Threads for the residue-class walks (default: every core, or `RAYON_NUM_THREADS` /
+    /// `SUBDEPTH_THREADS` when set). Results are the same for every count.
     #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub(crate) threads: Option<u32>,
 }

@@ -9,7 +9,7 @@
 
 use std::fmt;
 
-use crate::convolution::{JobStatus, LevelNorms, NormsJob};
+use crate::convolution::{Backend, JobStatus, LevelNorms, NormsJob};
 use crate::difference::{eq4_mask, eq7_d_mask, eq7_f_mask};
 use crate::exact::Exact;
 use crate::scheme::Scheme;
@@ -194,7 +194,25 @@ impl ConstantsJob {
         })
     }
 
-    /// Advances by at most `budget` class nodes.
+    /// Walks on `n` threads ([`NormsJob::with_threads`]; the default is
+    /// [`crate::convolution::default_threads`]). The constants do not depend on it.
+    pub fn with_threads(mut self, n: usize) -> Self {
+        self.job.set_threads(n);
+        self
+    }
+
+    /// Sets the number of threads for the rest of the walk (see [`with_threads`](Self::with_threads)).
+    pub fn set_threads(&mut self, n: usize) {
+        self.job.set_threads(n);
+    }
+
+    /// The arithmetic the walk uses ([`NormsJob::backend`]); every result is exact whichever.
+    pub fn backend(&self) -> Backend {
+        self.job.backend()
+    }
+
+    /// Advances by at most `budget` class nodes (with more than one thread, by whole subtrees;
+    /// see [`NormsJob::step`]).
     pub fn step(&mut self, budget: u64) -> JobStatus {
         self.job.step(budget)
     }

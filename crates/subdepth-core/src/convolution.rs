@@ -722,7 +722,7 @@ impl<A: Acc> Phase<A> {
         let remaining = self.roots.len() - self.next_root;
         let n = ((budget / per) as usize).max(4 * threads).min(remaining);
         let start = self.next_root;
-        let walks: Vec<std::sync::Mutex<Option<(Walk<A::T>, A)>>> = (start..start + n)
+        let walks: Vec<Slot<A>> = (start..start + n)
             .map(|i| std::sync::Mutex::new(Some((self.subtree(i), self.acc.fresh()))))
             .collect();
         run_parallel(&walks, &self.masks, threads);
@@ -738,13 +738,12 @@ impl<A: Acc> Phase<A> {
     }
 }
 
+/// One subtree's walk and what it keeps, handed to whichever thread takes it.
+type Slot<A> = std::sync::Mutex<Option<(Walk<<A as Acc>::T>, A)>>;
+
 /// Runs every walk to its end, `threads` at a time.
 #[cfg(not(target_arch = "wasm32"))]
-fn run_parallel<A: Acc>(
-    walks: &[std::sync::Mutex<Option<(Walk<A::T>, A)>>],
-    masks: &[Prepared<A::T>],
-    threads: usize,
-) {
+fn run_parallel<A: Acc>(walks: &[Slot<A>], masks: &[Prepared<A::T>], threads: usize) {
     let next = AtomicUsize::new(0);
     let work = || {
         loop {
@@ -766,11 +765,7 @@ fn run_parallel<A: Acc>(
 
 /// No threads on `wasm32`: every walk in turn.
 #[cfg(target_arch = "wasm32")]
-fn run_parallel<A: Acc>(
-    walks: &[std::sync::Mutex<Option<(Walk<A::T>, A)>>],
-    masks: &[Prepared<A::T>],
-    _threads: usize,
-) {
+fn run_parallel<A: Acc>(walks: &[Slot<A>], masks: &[Prepared<A::T>], _threads: usize) {
     for slot in walks {
         let mut guard = slot.lock().unwrap_or_else(|e| e.into_inner());
         if let Some((walk, acc)) = guard.as_mut() {

@@ -333,6 +333,9 @@ impl SoundTail {
     /// Sound depths (refinement steps) of rows `k0 = 1..=k_max` for each target `ε/P`, with the
     /// prefactor `P` (γβ or the sound surface factor): `out[k0−1][e]`.
     ///
+    /// An error if any depth exceeds [`MAX_STEPS`]; [`depth_cells`](Self::depth_cells) reports
+    /// that per cell instead.
+    ///
     /// ```
     /// use subdepth_core::depth::SoundTail;
     /// use num_rational::BigRational;
@@ -350,21 +353,62 @@ impl SoundTail {
         prefactor: &BigRational,
         eps: &[BigRational],
     ) -> Result<Vec<Vec<Option<u64>>>, DepthError> {
+        self.depth_cells(k_max, prefactor, eps)?
+            .into_iter()
+            .map(|row| row.into_iter().collect())
+            .collect()
+    }
+
+    /// As [`depth_table`](Self::depth_table), but a depth beyond [`MAX_STEPS`] is that cell's
+    /// `Err(DepthError::TooDeep)`, not an error for the whole table (`Ok(None)`: no
+    /// `D_1..D_{k0}` below 1). The outer error is for bad input (ε ≤ 0, `P < 0`).
+    ///
+    /// Exact: `f64` estimates (with a margin far above their rounding error) only skip exact
+    /// comparisons whose outcome they already decide.
+    ///
+    /// ```
+    /// use subdepth_core::depth::{DepthError, SoundTail};
+    /// use num_rational::BigRational;
+    /// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+    /// // D_1 = 1 − 10^-6: the tail from n is 10^6 (1 − 10^-6)^n.
+    /// let t = SoundTail::new(vec![q(999_999, 1_000_000)]);
+    /// let cells = t.depth_cells(1, &q(1, 1), &[q(2_000_000, 1), q(1, 1000)]).unwrap();
+    /// assert_eq!(cells[0][0], Ok(Some(0)));
+    /// // About 2·10^7 steps for ε = 10^-3: beyond MAX_STEPS, so no number for that cell only.
+    /// assert!(matches!(cells[0][1], Err(DepthError::TooDeep(_))));
+    /// ```
+    #[allow(clippy::type_complexity)]
+    pub fn depth_cells(
+        &self,
+        k_max: usize,
+        prefactor: &BigRational,
+        eps: &[BigRational],
+    ) -> Result<Vec<Vec<Result<Option<u64>, DepthError>>>, DepthError> {
         for e in eps {
             check_inputs(prefactor, e)?;
         }
-        let mut out: Vec<Vec<Option<u64>>> = Vec::with_capacity(k_max);
+        let too_deep = |e: &BigRational| DepthError::TooDeep(crate::expr::format_exact(e));
+        let mut out = Vec::with_capacity(k_max);
         let mut best: Vec<Option<u64>> = vec![None; eps.len()];
+        // Cells known to exceed MAX_STEPS by every bound tried so far.
+        let mut deep: Vec<bool> = vec![false; eps.len()];
+        let targets: Vec<BigRational> = if prefactor.is_zero() {
+            Vec::new()
+        } else {
+            eps.iter().map(|e| e / prefactor).collect()
+        };
         for k0 in 1..=k_max.min(self.norms.len()) {
             if prefactor.is_zero() {
-                out.push(vec![Some(0); eps.len()]);
+                out.push(vec![Ok(Some(0)); eps.len()]);
                 continue;
             }
-            let targets: Vec<BigRational> = eps.iter().map(|e| e / prefactor).collect();
             // Baseline of this row.
-            for (b, t) in best.iter_mut().zip(&targets) {
-                if let Some(n) = self.baseline_depth(k0, t)? {
-                    *b = Some(b.map_or(n, |m| m.min(n)));
+            let baseline = BaselineRow::new(self, k0);
+            for ((b, t), dp) in best.iter_mut().zip(&targets).zip(deep.iter_mut()) {
+                match baseline.depth(t) {
+                    Ok(Some(n)) => *b = Some(b.map_or(n, |m| m.min(n))),
+                    Ok(None) => {}
+                    Err(_) => *dp = true,
                 }
             }
             // Sharper bound of this row, scanned up to the best known depth.
@@ -377,12 +421,16 @@ impl SoundTail {
                     .map(|b| b.unwrap_or(MAX_STEPS + 1))
                     .max()
                     .unwrap_or(0);
-                let thresholds: Vec<Vec<(usize, BigRational)>> = targets
+                let thresholds: Vec<Vec<(usize, BigRational, f64, f64)>> = targets
                     .iter()
                     .map(|t| {
                         contractive
                             .iter()
-                            .map(|&k| (k, t * (BigRational::one() - self.d(k))))
+                            .map(|&k| {
+                                let th = t * (BigRational::one() - self.d(k));
+                                let (f, l) = (approx(&th), ln_pos(&th));
+                                (k, th, f, l)
+                            })
                             .collect()
                     })
                     .collect();
@@ -395,15 +443,54 @@ impl SoundTail {
                             continue;
                         }
                         open = true;
-                        let mut acc = BigRational::zero();
+                        let mut acc = 0.0f64;
+                        let mut acc_ok = true;
+                        let mut lns: Vec<f64> = Vec::new();
                         let mut kk = 0usize;
                         let mut hit = false;
-                        for (k, th) in &thresholds[e] {
+                        for (k, th, thf, ln_th) in &thresholds[e] {
                             while kk < *k {
-                                acc += seq.get(n as usize + kk);
+                                let (v, ok) = seq.get_f64(n as usize + kk);
+                                acc += v;
+                                acc_ok &= ok;
+                                lns.push(seq.get_ln(n as usize + kk));
                                 kk += 1;
                             }
-                            if acc <= *th {
+                            // |acc − Σ| and |thf − th| are below 1e-13 relative: a 1e-9 gap decides.
+                            let decided = (acc_ok && acc.is_normal() && thf.is_normal())
+                                .then(|| {
+                                    if acc <= thf * (1.0 - 1e-9) {
+                                        Some(true)
+                                    } else if acc >= thf * (1.0 + 1e-9) {
+                                        Some(false)
+                                    } else {
+                                        None
+                                    }
+                                })
+                                .flatten()
+                                .or_else(|| {
+                                    // Past f64's range: the logarithms, with a margin that
+                                    // grows with the length of their recursion.
+                                    let l = log_sum_exp(&lns);
+                                    let m = ln_margin(n as usize + kk, l, *ln_th);
+                                    (l.is_finite() && ln_th.is_finite())
+                                        .then_some(if l < ln_th - m {
+                                            Some(true)
+                                        } else if l > ln_th + m {
+                                            Some(false)
+                                        } else {
+                                            None
+                                        })
+                                        .flatten()
+                                });
+                            let le = decided.unwrap_or_else(|| {
+                                let mut sum = BigRational::zero();
+                                for i in 0..*k {
+                                    sum += seq.get(n as usize + i);
+                                }
+                                sum <= *th
+                            });
+                            if le {
                                 hit = true;
                                 break;
                             }
@@ -417,46 +504,285 @@ impl SoundTail {
                     }
                     n += 1;
                 }
-                for (b, e) in best.iter().zip(eps) {
-                    if b.is_none() {
-                        return Err(DepthError::TooDeep(crate::expr::format_exact(e)));
-                    }
-                }
             }
-            out.push(best.clone());
+            let row = best
+                .iter()
+                .zip(&deep)
+                .zip(eps)
+                .map(|((b, &dp), e)| match b {
+                    Some(n) => Ok(Some(*n)),
+                    None if contractive.is_empty() && !dp => Ok(None),
+                    None => Err(too_deep(e)),
+                })
+                .collect();
+            out.push(row);
         }
         Ok(out)
     }
 }
 
-/// The sequence `s_j` of the sharper bound for one row, grown on demand.
+/// An `f64` estimate of a rational (num-rational rounds it correctly), NaN if none.
+fn approx(x: &BigRational) -> f64 {
+    x.to_f64().unwrap_or(f64::NAN)
+}
+
+/// `ln x` for `x > 0`, `−∞` for 0, NaN below.
+fn ln_pos(x: &BigRational) -> f64 {
+    if x.is_positive() {
+        ln_rational(x)
+    } else if x.is_zero() {
+        f64::NEG_INFINITY
+    } else {
+        f64::NAN
+    }
+}
+
+/// `ln Σ e^{l_i}`.
+fn log_sum_exp(l: &[f64]) -> f64 {
+    let m = l.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+    if !m.is_finite() {
+        return m;
+    }
+    m + l.iter().map(|x| (x - m).exp()).sum::<f64>().ln()
+}
+
+/// A bound far above the error of `ln` estimates built by a recursion of `j` steps: each step
+/// adds a few ulps of the logarithms' size.
+fn ln_margin(j: usize, a: f64, b: f64) -> f64 {
+    1e-12 * (j as f64 + 10.0) * (1.0 + a.abs() + b.abs())
+}
+
+/// [`SoundTail::baseline_depth`] for one row, with the row's sums computed once and `f64`
+/// logarithms deciding each `tail(n) ≤ target` except near equality (decided exactly).
+struct BaselineRow {
+    /// `D_{k0}`, `None` unless `< 1`.
+    dk: Option<BigRational>,
+    k0: usize,
+    /// `c_r = Σ_{i=r}^{k0−1} D_i + D_{k0}/(1 − D_{k0}) · Σ_{i<k0} D_i`: `tail(q k0 + r) = D_{k0}^q c_r`.
+    c: Vec<BigRational>,
+    ln_c: Vec<f64>,
+    ln_dk: f64,
+}
+
+impl BaselineRow {
+    fn new(t: &SoundTail, k0: usize) -> Self {
+        let dk = t.d(k0);
+        if dk >= BigRational::one() {
+            return BaselineRow {
+                dk: None,
+                k0,
+                c: Vec::new(),
+                ln_c: Vec::new(),
+                ln_dk: f64::NAN,
+            };
+        }
+        let all: BigRational = (0..k0).map(|i| t.d(i)).sum();
+        let geo = &dk / (BigRational::one() - &dk) * all;
+        let mut c = vec![BigRational::zero(); k0];
+        let mut within = BigRational::zero();
+        for r in (0..k0).rev() {
+            within += t.d(r);
+            c[r] = &within + &geo;
+        }
+        let ln = |x: &BigRational| {
+            if x.is_positive() {
+                ln_rational(x)
+            } else {
+                f64::NAN
+            }
+        };
+        BaselineRow {
+            ln_c: c.iter().map(ln).collect(),
+            ln_dk: ln(&dk),
+            dk: Some(dk),
+            k0,
+            c,
+        }
+    }
+
+    fn ok(&self, dk: &BigRational, n: u64, target: &BigRational, ln_t: f64) -> bool {
+        let q = n / self.k0 as u64;
+        let r = (n % self.k0 as u64) as usize;
+        let l = q as f64 * self.ln_dk + self.ln_c[r];
+        if l.is_finite() && ln_t.is_finite() {
+            let margin = 1e-9 * (1.0 + l.abs() + ln_t.abs());
+            if l < ln_t - margin {
+                return true;
+            }
+            if l > ln_t + margin {
+                return false;
+            }
+        }
+        pow(dk.clone(), q as usize) * &self.c[r] <= *target
+    }
+
+    /// The same search as [`SoundTail::baseline_depth`].
+    fn depth(&self, target: &BigRational) -> Result<Option<u64>, DepthError> {
+        let Some(dk) = &self.dk else {
+            return Ok(None);
+        };
+        let ln_t = if target.is_positive() {
+            ln_rational(target)
+        } else {
+            f64::NAN
+        };
+        let ok = |n: u64| self.ok(dk, n, target, ln_t);
+        if ok(0) {
+            return Ok(Some(0));
+        }
+        let mut hi = 1u64;
+        while !ok(hi) {
+            if hi > MAX_STEPS {
+                return Err(DepthError::TooDeep(crate::expr::format_exact(target)));
+            }
+            hi *= 2;
+        }
+        let mut lo = hi / 2; // !ok(lo)
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if ok(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Ok(Some(hi))
+    }
+}
+
+/// The sequence `s_j` of the sharper bound for one row, grown on demand. Each step's `min` is
+/// chosen on `f64` estimates (relative error far below the 1e-9 margin) and decided exactly
+/// only near ties; the exact `s_j` are computed when asked for, by the same recipe
+/// `s_j = round_up(D_i s_{j−i})`, so they are exactly the values of the plain recursion.
 struct SharpSeq<'a> {
     tail: &'a SoundTail,
     k0: usize,
-    s: Vec<BigRational>,
+    /// `D_0..D_{k0}` and their estimates.
+    d: Vec<BigRational>,
+    df: Vec<f64>,
+    /// Exact `s_j`, once computed.
+    s: Vec<Option<BigRational>>,
+    /// The `i` of `s_j = round_up(D_i s_{j−i})` for `j > k0`.
+    recipe: Vec<usize>,
+    /// `(estimate, whether it is a normal f64)` of each `s_j`.
+    sf: Vec<(f64, bool)>,
+    /// `ln D_i` and estimates of `ln s_j` (for values past `f64`'s range).
+    dln: Vec<f64>,
+    ln: Vec<f64>,
 }
 
 impl<'a> SharpSeq<'a> {
     fn new(tail: &'a SoundTail, k0: usize) -> Self {
-        let mut s = vec![BigRational::one()];
-        for i in 1..=k0 {
-            s.push(tail.d(i));
+        let d: Vec<BigRational> = (0..=k0).map(|i| tail.d(i)).collect();
+        let df: Vec<f64> = d.iter().map(approx).collect();
+        let sf = df.iter().map(|&f| (f, f.is_normal())).collect();
+        let dln: Vec<f64> = d.iter().map(ln_pos).collect();
+        SharpSeq {
+            tail,
+            k0,
+            s: d.iter().cloned().map(Some).collect(),
+            recipe: vec![0; k0 + 1],
+            d,
+            df,
+            sf,
+            ln: dln.clone(),
+            dln,
         }
-        SharpSeq { tail, k0, s }
     }
-    fn get(&mut self, j: usize) -> BigRational {
+
+    fn exact(&mut self, j: usize) -> BigRational {
+        self.grow(j);
+        let mut chain = Vec::new();
+        let mut x = j;
+        while self.s[x].is_none() {
+            chain.push(x);
+            x -= self.recipe[x];
+        }
+        while let Some(y) = chain.pop() {
+            let i = self.recipe[y];
+            let v = round_up(
+                &self.d[i] * self.s[y - i].as_ref().expect("computed below"),
+                192,
+            );
+            self.s[y] = Some(v);
+        }
+        self.s[j].clone().expect("computed")
+    }
+
+    fn grow(&mut self, j: usize) {
         while self.s.len() <= j {
             let n = self.s.len();
-            let mut best: Option<BigRational> = None;
-            for i in 1..=self.k0 {
-                let c = self.tail.d(i) * &self.s[n - i];
-                if best.as_ref().is_none_or(|b| &c < b) {
-                    best = Some(c);
+            let est: Vec<Option<f64>> = (1..=self.k0)
+                .map(|i| {
+                    let (sv, ok) = self.sf[n - i];
+                    let p = self.df[i] * sv;
+                    (ok && self.df[i].is_normal() && p.is_normal()).then_some(p)
+                })
+                .collect();
+            let all_ok = est.iter().all(Option::is_some);
+            let lo = est.iter().flatten().fold(f64::INFINITY, |a, &b| a.min(b));
+            let est_ln: Vec<f64> = (1..=self.k0)
+                .map(|i| self.dln[i] + self.ln[n - i])
+                .collect();
+            let ln_ok = est_ln.iter().all(|x| x.is_finite());
+            let lo_ln = est_ln.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+            let m = ln_margin(n, lo_ln, 0.0);
+            let near: Vec<usize> = (1..=self.k0)
+                .zip(est.iter().zip(&est_ln))
+                .filter(|(_, (e, l))| {
+                    if all_ok {
+                        e.is_some_and(|p| p <= lo * (1.0 + 1e-9))
+                    } else {
+                        !ln_ok || **l <= lo_ln + m
+                    }
+                })
+                .map(|(i, _)| i)
+                .collect();
+            // Placeholders so `exact` can recurse below `n`.
+            self.s.push(None);
+            self.recipe.push(near[0]);
+            self.sf.push((f64::NAN, false));
+            self.ln.push(f64::NAN);
+            if near.len() == 1 {
+                let i = near[0];
+                let f = self.df[i] * self.sf[n - i].0;
+                self.sf[n] = (f, all_ok && f.is_normal());
+                self.ln[n] = est_ln[i - 1];
+            } else {
+                // The exact minimum of D_i s_{n−i}, compared by cross-multiplying numerators
+                // and denominators (no reduction), the first one on ties.
+                let mut best: Option<(BigInt, BigInt, usize)> = None;
+                for &i in &near {
+                    let e = self.exact(n - i);
+                    let num = self.d[i].numer() * e.numer();
+                    let den = self.d[i].denom() * e.denom();
+                    if best
+                        .as_ref()
+                        .is_none_or(|(bn, bd, _)| &num * bd < bn * &den)
+                    {
+                        best = Some((num, den, i));
+                    }
                 }
+                let (num, den, i) = best.expect("k0 ≥ 1");
+                let v = round_up(BigRational::new(num, den), 192);
+                let f = approx(&v);
+                self.recipe[n] = i;
+                self.sf[n] = (f, f.is_normal());
+                self.ln[n] = ln_pos(&v);
+                self.s[n] = Some(v);
             }
-            self.s.push(round_up(best.expect("k0 ≥ 1"), 192));
         }
-        self.s[j].clone()
+    }
+    fn get(&mut self, j: usize) -> BigRational {
+        self.exact(j)
+    }
+    fn get_f64(&mut self, j: usize) -> (f64, bool) {
+        self.grow(j);
+        self.sf[j]
+    }
+    fn get_ln(&mut self, j: usize) -> f64 {
+        self.grow(j);
+        self.ln[j]
     }
     fn tail(&mut self, n: usize) -> Option<BigRational> {
         let mut best: Option<BigRational> = None;

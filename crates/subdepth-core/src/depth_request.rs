@@ -103,6 +103,13 @@ pub struct DepthCell {
     pub k: Option<u64>,
     /// Refinement steps (`k · k0` in paper mode, `k` in sound mode), or `null`.
     pub steps: Option<u64>,
+    /// Why `k` is `null` when a number was asked for but not given (the depth exceeds
+    /// [`crate::depth::MAX_STEPS`]); absent otherwise.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub reason: Option<String>,
 }
 
 /// One row `k0` of a depth table.
@@ -382,11 +389,18 @@ fn build_report(
                 let depths = eps
                     .iter()
                     .map(|(text, v)| {
-                        let k = paper_depth(&prefactor, d, v, rounding).map_err(err)?;
+                        let (k, reason) = match paper_depth(&prefactor, d, v, rounding) {
+                            Ok(k) => (k, None),
+                            Err(e @ crate::depth::DepthError::TooDeep(_)) => {
+                                (None, Some(e.to_string()))
+                            }
+                            Err(e) => return Err(err(e)),
+                        };
                         Ok(DepthCell {
                             eps: text.clone(),
                             k,
                             steps: k.map(|k| k * k0 as u64),
+                            reason,
                         })
                     })
                     .collect::<Result<Vec<_>, RequestError>>()?;
@@ -401,7 +415,7 @@ fn build_report(
         Mode::Sound => {
             let tail = SoundTail::new(constants.clone());
             let table = tail
-                .depth_table(constants.len(), &prefactor, &values)
+                .depth_cells(constants.len(), &prefactor, &values)
                 .map_err(err)?;
             table
                 .iter()
@@ -413,10 +427,17 @@ fn build_report(
                     depths: row
                         .iter()
                         .zip(eps)
-                        .map(|(n, (text, _))| DepthCell {
-                            eps: text.clone(),
-                            k: *n,
-                            steps: *n,
+                        .map(|(n, (text, _))| {
+                            let (n, reason) = match n {
+                                Ok(n) => (*n, None),
+                                Err(e) => (None, Some(e.to_string())),
+                            };
+                            DepthCell {
+                                eps: text.clone(),
+                                k: n,
+                                steps: n,
+                                reason,
+                            }
                         })
                         .collect(),
                 })

@@ -837,3 +837,34 @@ fn depth_tables_use_the_parameters_of_their_constants_table() {
         );
     }
 }
+
+/// A tolerance whose depth exceeds `MAX_STEPS` gives that cell no number and a reason; the
+/// other cells of the table keep theirs (the request is not an error).
+#[test]
+fn too_deep_cells_are_null_with_a_reason() {
+    use subdepth_core::depth_request::DepthRequest;
+    // Chaikin-like rules with w = 10^-6: D_1 = 1 − 2·10^-6, so ε = 10^-3 needs about 5·10^6
+    // steps, and a huge ε none.
+    let req: DepthRequest = serde_json::from_str(
+        r#"{"a0": ["1 - 1e-6", "1e-6"], "a1": ["1e-6", "1 - 1e-6"], "beta": "1/30",
+            "eps": ["1e300", "1e-3"], "k0": 1}"#,
+    )
+    .unwrap();
+    let rep = req.run().unwrap();
+    let row = &rep.rows[0];
+    assert_eq!(row.depths[0].steps, Some(0));
+    assert_eq!(row.depths[0].reason, None);
+    assert_eq!(row.depths[1].steps, None);
+    let why = row.depths[1].reason.as_deref().unwrap_or("");
+    assert!(why.contains("exceeds"), "{why}");
+    let json = serde_json::to_value(&rep).unwrap();
+    assert!(json["rows"][0]["depths"][1]["reason"].is_string());
+    assert!(json["rows"][0]["depths"][0].get("reason").is_none());
+    // A row with no D_i < 1 has no depth, and that is not "too deep".
+    let req: DepthRequest =
+        serde_json::from_str(r#"{"scheme": "dlm3", "beta": "1/30", "eps": ["1e-3"], "k0": 1}"#)
+            .unwrap();
+    let rep = req.run().unwrap();
+    assert_eq!(rep.rows[0].depths[0].steps, None);
+    assert_eq!(rep.rows[0].depths[0].reason, None);
+}

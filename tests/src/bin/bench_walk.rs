@@ -1,0 +1,197 @@
+//! Wall time of the constants walk for every preset, both modes, at K = 20, 21, 22: curves
+//! only and curves + surfaces, the backend the walk used, the growth factor time(K)/time(K−1),
+//! an optional numpy-float64 column, and the sound depth table at the largest K.
+//!
+//! `cargo run --release -p subdepth-tests --bin bench-walk -- [--ks 20,21,22] [--reps 2]
+//! [--threads N] [--masks] [--numpy FILE]` (`scripts/bench-compare.sh` runs it). `--masks` prints
+//! the walked masks as JSON (for `scripts/numpy_walk.py`) and stops; `--numpy FILE` reads that
+//! script's `scheme mode K seconds` lines into the last column. Best of `--reps` runs.
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use num_rational::BigRational;
+use subdepth_core::bounds::gamma;
+use subdepth_core::constants::{ConstantsJob, Mode, Which};
+use subdepth_core::depth::SoundTail;
+use subdepth_core::difference::{eq4_mask, eq7_d_mask, eq7_f_mask};
+use subdepth_core::exact::to_f64;
+use subdepth_core::presets::PRESETS;
+
+fn arg(name: &str) -> Option<String> {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1).cloned())
+}
+
+fn best_of<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..reps.max(1) {
+        let t = Instant::now();
+        let v = f();
+        best = best.min(t.elapsed().as_secs_f64());
+        out = Some(v);
+    }
+    (best, out.expect("one run"))
+}
+
+fn main() {
+    let ks: Vec<usize> = arg("--ks")
+        .unwrap_or_else(|| "20,21,22".into())
+        .split(',')
+        .map(|k| k.trim().parse().expect("--ks: comma-separated integers"))
+        .collect();
+    let reps: usize = arg("--reps").map_or(2, |r| r.parse().expect("--reps: an integer"));
+    let threads = arg("--threads").map(|t| t.parse::<usize>().expect("--threads: an integer"));
+    if let Some(t) = threads {
+        subdepth_core::convolution::set_default_threads(t);
+    }
+    let modes = [Mode::Sound, Mode::Paper];
+    if std::env::args().any(|a| a == "--masks") {
+        // The masks each mode walks for curves + surfaces, as f64 (numpy's input).
+        let mut out = Vec::new();
+        for p in PRESETS {
+            let s = p.scheme::<&str>(&[]).expect("preset");
+            let f = |m: Vec<BigRational>| m.iter().map(to_f64).collect::<Vec<f64>>();
+            for mode in modes {
+                let curve = match mode {
+                    Mode::Paper => eq4_mask(&s),
+                    Mode::Sound => eq7_d_mask(&s),
+                };
+                out.push(serde_json::json!({
+                    "scheme": p.name, "mode": mode.as_str(),
+                    "f": f(eq7_f_mask(&s)), "d": f(eq7_d_mask(&s)), "curve": f(curve),
+                }));
+            }
+        }
+        println!("{}", serde_json::Value::Array(out));
+        return;
+    }
+    let numpy: NumpyTimes = arg("--numpy")
+        .and_then(|f| std::fs::read_to_string(f).ok())
+        .map(|t| {
+            t.lines()
+                .filter_map(|l| {
+                    let w: Vec<&str> = l.split_whitespace().collect();
+                    Some((
+                        (
+                            w.first()?.to_string(),
+                            w.get(1)?.to_string(),
+                            w.get(2)?.parse().ok()?,
+                        ),
+                        w.get(3)?.parse().ok()?,
+                    ))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let depth_only = std::env::args().any(|a| a == "--depth-only");
+    let threads = subdepth_core::convolution::default_threads();
+    if !depth_only {
+        walk_table(&ks, reps, threads, &numpy);
+    }
+    depth_table(&ks, reps);
+}
+
+type NumpyTimes = HashMap<(String, String, usize), f64>;
+
+fn walk_table(ks: &[usize], reps: usize, threads: usize, numpy: &NumpyTimes) {
+    let modes = [Mode::Sound, Mode::Paper];
+    println!(
+        "constants walk, wall time in ms (best of {reps}), {threads} thread(s); growth = time(K)/time(K-1) of curves+surfaces"
+    );
+    println!(
+        "{:<10} {:<6} {:>3} {:>10} {:>16} {:>12} {:>7} {:>12}",
+        "scheme", "mode", "K", "curve", "curve+surface", "backend", "growth", "numpy f64"
+    );
+    let mut worst_growth = (0.0f64, String::new());
+    let mut worst_k22 = (0.0f64, String::new());
+    for p in PRESETS {
+        let s = p.scheme::<&str>(&[]).expect("preset");
+        for mode in modes {
+            let mut prev: Option<f64> = None;
+            for &k in ks {
+                let (tc, _) = best_of(reps, || {
+                    ConstantsJob::new(&s, mode, k, Which::Curve)
+                        .expect("k")
+                        .run()
+                });
+                let (tb, backend) = best_of(reps, || {
+                    let mut job = ConstantsJob::new(&s, mode, k, Which::Both).expect("k");
+                    while job.step(1 << 16) != subdepth_core::convolution::JobStatus::Done {}
+                    job.backend()
+                });
+                let growth = prev.map(|t| tb / t);
+                if let Some(g) = growth
+                    && g > worst_growth.0
+                {
+                    worst_growth = (g, format!("{} {} K = {k}", p.name, mode));
+                }
+                if k == 22 && tb > worst_k22.0 {
+                    worst_k22 = (tb, format!("{} {}", p.name, mode));
+                }
+                prev = Some(tb);
+                let np = numpy
+                    .get(&(p.name.to_string(), mode.as_str().to_string(), k))
+                    .map_or("-".to_string(), |t| format!("{:.1}", t * 1e3));
+                println!(
+                    "{:<10} {:<6} {:>3} {:>10.1} {:>16.1} {:>12} {:>7} {:>12}",
+                    p.name,
+                    mode.as_str(),
+                    k,
+                    tc * 1e3,
+                    tb * 1e3,
+                    backend.as_str(),
+                    growth.map_or("-".into(), |g| format!("{g:.2}")),
+                    np
+                );
+            }
+        }
+    }
+    println!(
+        "largest growth: {:.2} ({}); slowest curves+surfaces at K = 22: {:.0} ms ({})",
+        worst_growth.0,
+        worst_growth.1,
+        worst_k22.0 * 1e3,
+        worst_k22.1
+    );
+}
+
+fn depth_table(ks: &[usize], reps: usize) {
+    // The sound depth tables (s_j products over D_1..D_K and the tail sums), curves and
+    // surfaces, for four tolerances.
+    let k = *ks.iter().max().unwrap_or(&22);
+    let eps: Vec<BigRational> = ["1/1000", "1/1000000", "1/1000000000", "1/1000000000000"]
+        .iter()
+        .map(|e| e.parse().expect("rational"))
+        .collect();
+    let beta: BigRational = "1/30".parse().expect("rational");
+    println!();
+    println!("sound depth table, k0 = 1..{k}, 4 tolerances, ms (best of {reps})");
+    println!("{:<10} {:>10} {:>10}", "scheme", "curve", "surface");
+    for p in PRESETS {
+        let s = p.scheme::<&str>(&[]).expect("preset");
+        let c = ConstantsJob::new(&s, Mode::Sound, k, Which::Both)
+            .expect("k")
+            .run();
+        let d: Vec<BigRational> = c.curve.iter().map(|c| c.d.0.clone()).collect();
+        let fg: Vec<BigRational> = c.surface.iter().map(|c| c.fg.0.clone()).collect();
+        let pre = gamma(&s) * &beta;
+        let time = |norms: &[BigRational]| {
+            best_of(reps, || {
+                SoundTail::new(norms.to_vec())
+                    .depth_table(k, &pre, &eps)
+                    .map(|t| t.len())
+            })
+            .0
+        };
+        println!(
+            "{:<10} {:>10.1} {:>10.1}",
+            p.name,
+            time(&d) * 1e3,
+            time(&fg) * 1e3
+        );
+    }
+}
