@@ -95,6 +95,14 @@ pub enum DepthError {
     /// The depth exceeds [`MAX_STEPS`].
     #[error("the depth for ε = {0} exceeds {MAX_STEPS} steps; no number is reported")]
     TooDeep(String),
+    /// A row `k0` that the norms given do not have (`k0 = 0` or beyond `D_K`).
+    #[error("no row k0 = {k0}: the norms given are D_1..D_{have}")]
+    NoSuchRow {
+        /// The row asked for.
+        k0: usize,
+        /// How many norms there are.
+        have: usize,
+    },
 }
 
 fn ln_int(n: &BigInt) -> f64 {
@@ -241,6 +249,11 @@ impl SoundTail {
         SoundTail { norms }
     }
 
+    /// Whether `1 ≤ k0 ≤ K`.
+    fn has_row(&self, k0: usize) -> bool {
+        (1..=self.norms.len()).contains(&k0)
+    }
+
     /// `D_i` with `D_0 = 1`.
     fn d(&self, i: usize) -> BigRational {
         if i == 0 {
@@ -262,7 +275,12 @@ impl SoundTail {
     /// assert_eq!(t.baseline_tail(2, 3).unwrap(), q(1, 4));
     /// assert_eq!(t.baseline_tail(1, 0).unwrap(), q(2, 1));
     /// ```
+    ///
+    /// `None` also when `k0` is 0 or beyond the norms given.
     pub fn baseline_tail(&self, k0: usize, n: u64) -> Option<BigRational> {
+        if !self.has_row(k0) {
+            return None;
+        }
         let dk = self.d(k0);
         if dk >= BigRational::one() {
             return None;
@@ -282,12 +300,29 @@ impl SoundTail {
         Some(&dq * within + &dq * &dk / (one - &dk) * all)
     }
 
-    /// The smallest `n` with `baseline_tail(k0, n) ≤ target`, or `None` unless `D_{k0} < 1`.
+    /// The smallest `n` with `baseline_tail(k0, n) ≤ target`, or `None` unless `D_{k0} < 1`;
+    /// [`DepthError::NoSuchRow`] for `k0 = 0` or beyond the norms given.
+    ///
+    /// ```
+    /// use subdepth_core::depth::{DepthError, SoundTail};
+    /// use num_rational::BigRational;
+    /// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+    /// let t = SoundTail::new(vec![q(1, 2)]);
+    /// assert_eq!(t.baseline_depth(1, &q(1, 4)), Ok(Some(3)));
+    /// assert_eq!(t.baseline_tail(2, 0), None);
+    /// assert!(matches!(t.baseline_depth(2, &q(1, 4)), Err(DepthError::NoSuchRow { k0: 2, .. })));
+    /// ```
     pub fn baseline_depth(
         &self,
         k0: usize,
         target: &BigRational,
     ) -> Result<Option<u64>, DepthError> {
+        if !self.has_row(k0) {
+            return Err(DepthError::NoSuchRow {
+                k0,
+                have: self.norms.len(),
+            });
+        }
         if self.d(k0) >= BigRational::one() {
             return Ok(None);
         }
@@ -324,8 +359,16 @@ impl SoundTail {
     /// // ‖S^j‖ = (1/2)^j exactly: the tail from 3 is 1/4, and the bound is exact.
     /// let t = SoundTail::new(vec![q(1, 2), q(1, 4), q(1, 8)]);
     /// assert_eq!(t.sharp_tail(3, 3).unwrap(), q(1, 4));
+    /// // Rows the norms do not have: no bound, no panic.
+    /// assert_eq!(t.sharp_tail(4, 3), None);
+    /// assert_eq!(t.sharp_tail(0, 3), None);
     /// ```
+    ///
+    /// `None` also when `k0` is 0 or beyond the norms given.
     pub fn sharp_tail(&self, k0: usize, n: u64) -> Option<BigRational> {
+        if !self.has_row(k0) {
+            return None;
+        }
         let mut s = SharpSeq::new(self, k0);
         s.tail(n as usize)
     }
