@@ -174,3 +174,65 @@ fn ties_beyond_i128_fall_back_to_exact_wide_integers() {
         }
     }
 }
+
+/// weissman6 (w = 3/256) at K = 21 and 22, where the walk leaves i128: curves and surfaces in
+/// both modes equal the slow reference at every level it can reach (12), a one-thread walk at
+/// every level (residues included: the split walk is deterministic), and each other (K = 21
+/// is the first 21 levels of K = 22, walked with a different split).
+#[test]
+fn weissman6_at_k21_k22_is_exact_and_thread_independent() {
+    let s = subdepth_core::presets::preset("weissman6")
+        .unwrap()
+        .scheme::<&str>(&[])
+        .unwrap();
+    let (f, d, e4) = (eq7_f_mask(&s), eq7_d_mask(&s), eq4_mask(&s));
+    let reach = 12;
+    let (rf, rd, r4) = (
+        sup_reference_levels(&f, reach),
+        sup_reference_levels(&d, reach),
+        sup_reference_levels(&e4, reach),
+    );
+    let rs = shared_reference_levels(&f, &d, reach);
+    for mode in [Mode::Sound, Mode::Paper] {
+        let job = ConstantsJob::new(&s, mode, 22, Which::Both).unwrap();
+        assert_ne!(job.backend(), Backend::Int128, "past the i128 bound");
+        let many = job.with_threads(3).run();
+        let one = ConstantsJob::new(&s, mode, 22, Which::Both)
+            .unwrap()
+            .with_threads(1)
+            .run();
+        assert_eq!(many, one, "{mode}: 3 threads and 1 thread");
+        let k21 = ConstantsJob::new(&s, mode, 21, Which::Both).unwrap().run();
+        assert_eq!(
+            k21.curve[..],
+            one.curve[..21],
+            "{mode}: K = 21 against K = 22"
+        );
+        assert_eq!(
+            k21.surface[..],
+            one.surface[..21],
+            "{mode}: K = 21 against K = 22"
+        );
+        let rc = match mode {
+            Mode::Sound => &rd,
+            Mode::Paper => &r4,
+        };
+        for k in 1..=reach {
+            assert_eq!(one.curve[k - 1].d.0, rc[k - 1], "{mode} D_{k}");
+            let sc = &one.surface[k - 1];
+            assert_eq!(sc.f.0, rf[k - 1], "{mode} F_{k}");
+            assert_eq!(sc.g.0, rd[k - 1], "{mode} G_{k}");
+            assert_eq!(sc.shared_j.0, rs[k - 1], "{mode} shared-j {k}");
+        }
+        // Every reported residue attains its value (checked exactly, at the deepest levels).
+        for k in [21, 22] {
+            let c = &one.curve[k - 1];
+            let mask = if mode == Mode::Sound { &d } else { &e4 };
+            let sum: BigRational = class_coefficients(mask, k, c.residue)
+                .iter()
+                .map(num_traits::Signed::abs)
+                .sum();
+            assert_eq!(sum, c.d.0, "{mode}: residue of D_{k}");
+        }
+    }
+}

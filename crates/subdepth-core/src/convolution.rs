@@ -665,8 +665,9 @@ impl<A: Acc> Phase<A> {
         Walk::new(root, self.split, path, self.k_max, self.cap)
     }
 
-    /// Advances by about `budget` nodes (exactly at most `budget` with one thread; with more,
-    /// whole subtrees, at least a few per thread). Returns true when the walk is complete.
+    /// Advances by about `budget` nodes (exactly at most `budget` with one thread or an unsplit
+    /// tree; with more threads, whole subtrees, at least one per thread). Returns true when the
+    /// walk is complete.
     fn step(&mut self, budget: u64, threads: usize) -> bool {
         let mut budget = budget.max(1);
         if let Some(top) = &mut self.top {
@@ -690,7 +691,7 @@ impl<A: Acc> Phase<A> {
                 if self.next_root >= self.roots.len() {
                     return true;
                 }
-                if threads > 1 && !cfg!(target_arch = "wasm32") {
+                if threads > 1 && self.split > 0 && !cfg!(target_arch = "wasm32") {
                     self.parallel_batch(budget, threads);
                     return self.next_root >= self.roots.len();
                 }
@@ -720,7 +721,7 @@ impl<A: Acc> Phase<A> {
         let per = nodes(self.k_max) - nodes(self.split);
         let per = (per >> self.split).max(1);
         let remaining = self.roots.len() - self.next_root;
-        let n = ((budget / per) as usize).max(4 * threads).min(remaining);
+        let n = ((budget / per) as usize).max(threads).min(remaining);
         let start = self.next_root;
         let walks: Vec<Slot<A>> = (start..start + n)
             .map(|i| std::sync::Mutex::new(Some((self.subtree(i), self.acc.fresh()))))
@@ -1162,7 +1163,8 @@ impl NormsJob {
     }
 
     /// Advances by at most `budget` class nodes (each costs `O(|d|²)`); with more than one
-    /// thread, by whole subtrees of the split walk, a few per thread.
+    /// thread and `K > 12` (a split tree), by whole subtrees of `2^{K−split+1}` nodes, at least
+    /// one per thread.
     pub fn step(&mut self, budget: u64) -> JobStatus {
         let threads = self.threads;
         let finished = match &mut self.stage {
