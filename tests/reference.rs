@@ -136,31 +136,103 @@ proptest! {
     }
 }
 
-/// Exact ties between thousands of classes, with integers past i128, force the exact
-/// big-integer fallback after the f64 pass.
+/// Exact ties between thousands of classes, with integers past i128: up to 4096 tied
+/// candidates are re-computed exactly along their common prefixes; more force an exact
+/// wide-integer walk after the f64 pass, in 256-bit integers while they provably suffice and
+/// big integers past that.
 #[test]
-fn ties_beyond_i128_fall_back_to_exact_big_integers() {
+fn ties_beyond_i128_fall_back_to_exact_wide_integers() {
     // Positive entries with equal even and odd sums: every class of every level has the same
     // absolute sum, so all 2^k classes are candidates; the numerators make the walk's integer
-    // bound exceed i128.
-    let (a, b) = (BigInt::from(1_000_003), BigInt::from(1_000_033));
+    // bound exceed i128 (k = 13: about 2^229, inside 256 bits; k = 15: 2^264, past them).
+    let (a, b) = (BigInt::from(100_003), BigInt::from(100_033));
     let den = BigInt::from(3) * (&a + &b);
     let d: Vec<BigRational> = [&a, &b, &b, &a]
         .iter()
         .map(|n| BigRational::new((*n).clone(), den.clone()))
         .collect();
-    let k = 11;
-    let mut job = NormsJob::new(std::slice::from_ref(&d), k);
-    assert_eq!(job.backend(), Backend::FloatThenExact);
-    while job.step(1000) != JobStatus::Done {}
-    assert_eq!(job.backend(), Backend::BigInt);
-    let reference = sup_reference_levels(&d, k);
-    for l in job.result().unwrap() {
-        assert_eq!(l.sup[0], reference[l.k - 1], "level {}", l.k);
-        // Every class sums to ((a + b)/den)^k = 3^-k.
+    for (k, backend) in [
+        (11, Backend::FloatThenExact),
+        (13, Backend::Wide),
+        (15, Backend::BigInt),
+    ] {
+        let mut job = NormsJob::new(std::slice::from_ref(&d), k);
+        assert_eq!(job.backend(), Backend::FloatThenExact);
+        while job.step(1000) != JobStatus::Done {}
+        assert_eq!(job.backend(), backend, "k = {k}");
+        // The slow reference where it is quick; the closed form everywhere.
+        let reference = sup_reference_levels(&d, k.min(11));
+        for l in job.result().unwrap() {
+            if let Some(r) = reference.get(l.k - 1) {
+                assert_eq!(&l.sup[0], r, "level {}", l.k);
+            }
+            // Every class sums to ((a + b)/den)^k = 3^-k.
+            assert_eq!(
+                l.sup[0],
+                BigRational::new(1.into(), BigInt::from(3).pow(l.k as u32))
+            );
+        }
+    }
+}
+
+/// weissman6 (w = 3/256) at K = 21 and 22, where the walk leaves i128: curves and surfaces in
+/// both modes equal the slow reference at every level it can reach (12), a one-thread walk at
+/// every level (residues included: the split walk is deterministic), and each other (K = 21
+/// is the first 21 levels of K = 22, walked with a different split).
+#[test]
+fn weissman6_at_k21_k22_is_exact_and_thread_independent() {
+    let s = subdepth_core::presets::preset("weissman6")
+        .unwrap()
+        .scheme::<&str>(&[])
+        .unwrap();
+    let (f, d, e4) = (eq7_f_mask(&s), eq7_d_mask(&s), eq4_mask(&s));
+    let reach = 12;
+    let (rf, rd, r4) = (
+        sup_reference_levels(&f, reach),
+        sup_reference_levels(&d, reach),
+        sup_reference_levels(&e4, reach),
+    );
+    let rs = shared_reference_levels(&f, &d, reach);
+    for mode in [Mode::Sound, Mode::Paper] {
+        let job = ConstantsJob::new(&s, mode, 22, Which::Both).unwrap();
+        assert_ne!(job.backend(), Backend::Int128, "past the i128 bound");
+        let many = job.with_threads(3).run();
+        let one = ConstantsJob::new(&s, mode, 22, Which::Both)
+            .unwrap()
+            .with_threads(1)
+            .run();
+        assert_eq!(many, one, "{mode}: 3 threads and 1 thread");
+        let k21 = ConstantsJob::new(&s, mode, 21, Which::Both).unwrap().run();
         assert_eq!(
-            l.sup[0],
-            BigRational::new(1.into(), BigInt::from(3).pow(l.k as u32))
+            k21.curve[..],
+            one.curve[..21],
+            "{mode}: K = 21 against K = 22"
         );
+        assert_eq!(
+            k21.surface[..],
+            one.surface[..21],
+            "{mode}: K = 21 against K = 22"
+        );
+        let rc = match mode {
+            Mode::Sound => &rd,
+            Mode::Paper => &r4,
+        };
+        for k in 1..=reach {
+            assert_eq!(one.curve[k - 1].d.0, rc[k - 1], "{mode} D_{k}");
+            let sc = &one.surface[k - 1];
+            assert_eq!(sc.f.0, rf[k - 1], "{mode} F_{k}");
+            assert_eq!(sc.g.0, rd[k - 1], "{mode} G_{k}");
+            assert_eq!(sc.shared_j.0, rs[k - 1], "{mode} shared-j {k}");
+        }
+        // Every reported residue attains its value (checked exactly, at the deepest levels).
+        for k in [21, 22] {
+            let c = &one.curve[k - 1];
+            let mask = if mode == Mode::Sound { &d } else { &e4 };
+            let sum: BigRational = class_coefficients(mask, k, c.residue)
+                .iter()
+                .map(num_traits::Signed::abs)
+                .sum();
+            assert_eq!(sum, c.d.0, "{mode}: residue of D_{k}");
+        }
     }
 }
