@@ -1,4 +1,4 @@
-//! The settings: K (a number field with − and +, and a confirmation with the expected time
+//! The settings: K (a number field, applied on Enter or focus loss, with − and +, and a confirmation with the expected time
 //! before an expensive walk), the mode, curves or surfaces, β and the ε values, each with its
 //! error in a slot of its own.
 
@@ -55,11 +55,15 @@ impl CalcApp {
                 let k = self.settings.k0 + 1;
                 self.ask_k(k);
             }
+            // The typed K applies when the edit is committed (Enter or focus loss), never on a
+            // keystroke: typing "20" passes through "2", which must not start a walk.
+            let committed = field.lost_focus();
             let typed = self.k_text.trim().parse::<usize>();
             match typed {
                 Ok(k) if k != self.settings.k0 && Some(k) != self.k_pending => {
                     match subdepth_core::constants::check_k0(k) {
-                        Ok(()) => self.ask_k(k),
+                        Ok(()) if committed => self.ask_k(k),
+                        Ok(()) => {}
                         Err(e) => {
                             k_error = Some(format!(
                                 "{e}: K = {k} is above the cap, nothing is computed for it"

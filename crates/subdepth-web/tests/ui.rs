@@ -187,12 +187,16 @@ fn k_says_its_cap_and_asks_before_a_long_walk() {
     let mut h = harness(CalcApp::default());
     h.run();
     retype(&mut h, "K (largest k0)", "30");
+    h.key_press(Key::Enter);
+    h.run();
     assert_eq!(h.state().settings.k0, 5, "no silent clamp");
     assert!(
         has_containing(&h, "k0 must be between 1 and 22"),
         "the core's cap"
     );
     retype(&mut h, "K (largest k0)", "19");
+    h.key_press(Key::Enter);
+    h.run();
     assert_eq!(h.state().settings.k0, 5, "waits for the confirmation");
     assert!(has_containing(
         &h,
@@ -207,6 +211,53 @@ fn k_says_its_cap_and_asks_before_a_long_walk() {
     h.get_by_label("K + 1").click();
     h.run();
     assert_eq!(h.state().settings.k0, 6);
+}
+
+/// Typing "20" passes through "2": the K field applies its text only when the edit is committed
+/// (Enter or focus loss), so no K = 2 walk starts on the way, and K = 20 still asks first.
+#[test]
+fn k_applies_when_the_edit_is_committed() {
+    let mut h = harness(CalcApp::default());
+    h.run();
+    h.get_by_label("K (largest k0)").focus();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.run();
+    h.get_by_label("K (largest k0)").type_text("2");
+    h.run();
+    assert_eq!(
+        h.state().settings.k0,
+        5,
+        "no walk for the intermediate K = 2"
+    );
+    assert_eq!(
+        h.state().report().map(|r| r.k0),
+        Some(5),
+        "the K = 5 table stays"
+    );
+    h.get_by_label("K (largest k0)").type_text("0");
+    h.run();
+    assert_eq!(h.state().settings.k0, 5, "not applied while typing");
+    assert!(!has_containing(&h, "K = 20 walks"), "no confirmation yet");
+    h.key_press(Key::Enter);
+    h.run();
+    assert_eq!(
+        h.state().settings.k0,
+        5,
+        "K = 20 waits for the confirmation"
+    );
+    assert!(has_containing(
+        &h,
+        "K = 20 walks 2^21 residue classes: about"
+    ));
+    h.get_by_label("Keep K = 5").click();
+    h.run();
+    // A cheap K applies on Enter at once.
+    retype(&mut h, "K (largest k0)", "7");
+    assert_eq!(h.state().settings.k0, 5, "still typing");
+    h.key_press(Key::Enter);
+    h.run();
+    assert_eq!(h.state().settings.k0, 7, "applied on Enter");
 }
 
 #[test]
