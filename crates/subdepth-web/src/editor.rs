@@ -35,6 +35,9 @@ pub fn short_decimal(x: f64) -> String {
     }
 }
 
+/// The width of one rule entry: its label (`a0[12]`) and a field wide enough for `-1/16 - 3w`.
+const RULE_BLOCK_WIDTH: f32 = 120.0;
+
 impl CalcApp {
     pub(crate) fn scheme_editor(&mut self, ui: &mut egui::Ui) {
         let active = self.settings.active_preset();
@@ -167,54 +170,88 @@ impl CalcApp {
             } else {
                 self.errors.a1.clone()
             };
-            ui.horizontal_wrapped(|ui| {
-                let texts = if rule == 0 {
-                    &mut self.settings.a0
-                } else {
-                    &mut self.settings.a1
-                };
-                for (i, t) in texts.iter_mut().enumerate() {
-                    let bad = errors.get(i).is_some_and(|e| e.is_some());
-                    // Label and field as one block, so that a narrow screen wraps them together.
-                    let block = egui::vec2(118.0, ui.spacing().interact_size.y);
-                    ui.allocate_ui_with_layout(
-                        block,
-                        egui::Layout::left_to_right(egui::Align::Center),
-                        |ui| {
-                            ui.spacing_mut().item_spacing.x = 2.0;
-                            let label = ui.small(format!("{name}[{i}]"));
-                            let r = ui
-                                .add(
-                                    egui::TextEdit::singleline(t)
-                                        .id(egui::Id::unique(("rule", rule, i)))
-                                        .desired_width(70.0),
-                                )
-                                .labelled_by(label.id);
-                            mark_error(ui, &r, bad);
-                            place(&format!("{name}[{i}]"), r.rect);
-                        },
-                    );
-                }
+            let texts = if rule == 0 {
+                &mut self.settings.a0
+            } else {
+                &mut self.settings.a1
+            };
+            // A grid of equal blocks (label and field), as many columns as fit the pane and
+            // balanced over the rows (6 entries in 2 rows of 3, not 4 + 2); the + and − buttons
+            // stay together after the last entry, or on a row of their own when there is no room.
+            // (horizontal_wrapped measured each block by its own width and could split + from −.)
+            let spacing = ui.spacing().item_spacing.x;
+            let block = egui::vec2(RULE_BLOCK_WIDTH, ui.spacing().interact_size.y);
+            let buttons_width = 2.0 * 26.0 + 2.0 * spacing;
+            let fit = ((ui.available_width() + spacing) / (block.x + spacing)).floor() as usize;
+            let n = texts.len().max(1);
+            let rows = n.div_ceil(fit.max(1));
+            let per_row = n.div_ceil(rows);
+            let mut add_clicked = false;
+            let mut remove_clicked = false;
+            let len = texts.len();
+            let chunks: Vec<(usize, usize)> = (0..len)
+                .step_by(per_row)
+                .map(|s| (s, (s + per_row).min(len)))
+                .collect();
+            let row_count = chunks.len();
+            let last_count = chunks.last().map_or(0, |&(a, b)| b - a);
+            let buttons_on_last = row_count > 0
+                && last_count as f32 * (block.x + spacing) + buttons_width <= ui.available_width();
+            let mut buttons = |ui: &mut egui::Ui| {
                 let add = ui
                     .small_button("+")
                     .on_hover_text(format!("add an entry 0 at the end of {name}"));
                 let add_name = format!("Add an entry to {name}");
                 add.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, &add_name));
                 place(&format!("{name}-add"), add.rect);
-                if add.clicked() {
-                    texts.push("0".into());
-                }
+                add_clicked = add.clicked();
                 let remove = ui
-                    .add_enabled(texts.len() > 1, egui::Button::new("−").small())
+                    .add_enabled(len > 1, egui::Button::new("−").small())
                     .on_hover_text(format!("remove the last entry of {name}"));
                 let remove_name = format!("Remove the last entry of {name}");
                 remove.widget_info(|| {
-                    egui::WidgetInfo::labeled(egui::Role::Button, texts.len() > 1, &remove_name)
+                    egui::WidgetInfo::labeled(egui::Role::Button, len > 1, &remove_name)
                 });
-                if remove.clicked() {
-                    texts.pop();
-                }
-            });
+                remove_clicked = remove.clicked();
+            };
+            for (r, &(from, to)) in chunks.iter().enumerate() {
+                ui.horizontal(|ui| {
+                    for (i, t) in texts.iter_mut().enumerate().take(to).skip(from) {
+                        let bad = errors.get(i).is_some_and(|e| e.is_some());
+                        // Label and field as one block of a fixed width, so columns line up.
+                        ui.allocate_ui_with_layout(
+                            block,
+                            egui::Layout::left_to_right(egui::Align::Center),
+                            |ui| {
+                                ui.set_min_width(block.x);
+                                ui.spacing_mut().item_spacing.x = 2.0;
+                                let label = ui.small(format!("{name}[{i}]"));
+                                let r = ui
+                                    .add(
+                                        egui::TextEdit::singleline(t)
+                                            .id(egui::Id::unique(("rule", rule, i)))
+                                            .desired_width(ui.available_width()),
+                                    )
+                                    .labelled_by(label.id);
+                                mark_error(ui, &r, bad);
+                                place(&format!("{name}[{i}]"), r.rect);
+                            },
+                        );
+                    }
+                    if r + 1 == row_count && buttons_on_last {
+                        buttons(ui);
+                    }
+                });
+            }
+            if row_count == 0 || !buttons_on_last {
+                ui.horizontal(|ui| buttons(ui));
+            }
+            if add_clicked {
+                texts.push("0".into());
+            }
+            if remove_clicked {
+                texts.pop();
+            }
             // The first bad entry's message, once, under its rule.
             let first = errors.iter().flatten().next().cloned();
             message_slot(ui, 1, first.as_deref().map(|e| (e, true)));

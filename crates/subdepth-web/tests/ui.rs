@@ -260,6 +260,59 @@ fn k_applies_when_the_edit_is_committed() {
     assert_eq!(h.state().settings.k0, 7, "applied on Enter");
 }
 
+/// weissman6's 6-entry rules at desktop and phone widths: the entries form aligned columns
+/// with full rows (balanced), each field inside the window, and + and − stay together on
+/// the row of the last entry or on a row of their own (never − alone on a row).
+#[test]
+fn six_point_rules_wrap_cleanly() {
+    for (w, h) in [
+        (1400.0, 1000.0),
+        (1280.0, 900.0),
+        (1100.0, 900.0),
+        (900.0, 900.0),
+        (390.0, 844.0),
+    ] {
+        let mut hs = harness_sized(CalcApp::from_fragment("#scheme=weissman6"), w, h);
+        hs.run();
+        for name in ["a0", "a1"] {
+            let field = |i: usize| hs.get_by_label(&format!("{name}[{i}]")).rect();
+            let rects: Vec<egui::Rect> = (0..6).map(field).collect();
+            let per_row = rects
+                .iter()
+                .filter(|r| (r.top() - rects[0].top()).abs() < 1.0)
+                .count();
+            assert!(
+                per_row >= 1 && 6 % per_row == 0 || per_row >= 4,
+                "{w}: {per_row} per row"
+            );
+            for (i, r) in rects.iter().enumerate() {
+                let first = rects[i % per_row];
+                assert!(
+                    (r.left() - first.left()).abs() < 0.5,
+                    "{w} {name}[{i}] aligned in its column"
+                );
+                assert!(r.right() <= w, "{w} {name}[{i}] inside the window");
+                assert!(r.width() >= 70.0, "{w} {name}[{i}] wide enough");
+            }
+            let add = hs.get_by_label(&format!("Add an entry to {name}")).rect();
+            let remove = hs
+                .get_by_label(&format!("Remove the last entry of {name}"))
+                .rect();
+            assert!(
+                (add.center().y - remove.center().y).abs() < 1.0,
+                "{w} {name}: + and − together"
+            );
+            let last = rects[5];
+            let on_last = (add.center().y - last.center().y).abs() < 4.0;
+            let own_row = add.top() >= last.bottom() && add.left() <= rects[0].left() + 1.0;
+            assert!(
+                on_last || own_row,
+                "{w} {name}: the buttons after the last entry: {add:?} {last:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn copying_moves_no_widget() {
     let mut h = harness(CalcApp::default());
