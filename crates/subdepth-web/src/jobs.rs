@@ -232,20 +232,121 @@ impl Jobs {
         }
     }
 
-    /// Expected time of a constants walk to `k` for rules of length `len`: the last finished
-    /// walk scaled by `2^(k − K)` (each step of K doubles the residue classes) and by the rule
-    /// length; before any long enough walk, a measured rate (about 30 ms for weissman6 at
-    /// K = 16 in wasm, issue 10's table).
+    /// Expected time of a constants walk to `k` for rules of length `len`
+    /// ([`expected_walk_time`]), calibrated by the last finished walk when it was long enough.
     pub fn expected(&self, k: usize, len: usize) -> Duration {
         let last = match (self.constants(), self.constants_request()) {
-            (Phase::Done(r, t), Some(_)) if t > Duration::from_millis(5) => {
+            (Phase::Done(r, t), Some(_)) => {
                 Some((r.k0, r.scheme.a0.len().max(r.scheme.a1.len()), t))
             }
             _ => None,
         };
-        let (k_last, len_last, t_last) = last.unwrap_or((16, 6, Duration::from_millis(30)));
-        let scale =
-            2f64.powi(k as i32 - k_last as i32) * (len.max(1) as f64 / len_last.max(1) as f64);
-        t_last.mul_f64(scale.clamp(0.0, 1e9))
+        expected_walk_time(k, len, last)
+    }
+}
+
+/// The benchmark's cost of one residue class per rule entry: weissman6 (6 entries) at K = 20
+/// takes about 0.5 s natively and its walk visits about 2^21 classes, i.e. 0.5 s / (2^21 · 6)
+/// ≈ 40 ns (issue 10's table: about 30 ms at K = 16 in wasm, the same rate).
+pub const CLASS_COST_PER_ENTRY: Duration = Duration::from_nanos(40);
+
+/// A finished walk calibrates the estimate only when it visited at least this many residue
+/// classes (2^15, K ≥ 14): a shorter one is dominated by start-up costs (a K = 2 walk that took
+/// 0.4 s while the worker compiled its wasm once predicted "1866 min" for K = 20).
+pub const CALIBRATION_MIN_CLASSES: f64 = 32768.0;
+
+/// A calibrated cost is kept within this factor of [`CLASS_COST_PER_ENTRY`] either way, so one
+/// odd run (a busy machine) cannot make the note absurd.
+pub const CALIBRATION_MAX_FACTOR: f64 = 8.0;
+
+/// The residue classes a constants walk to `k` visits: 2^(k+1) (each step of K doubles them).
+fn walk_classes(k: usize) -> f64 {
+    2f64.powi(k.min(1000) as i32 + 1)
+}
+
+/// Expected time of a constants walk to `k` for rules of length `len`: classes × entries ×
+/// the cost per class and entry, which is [`CLASS_COST_PER_ENTRY`] or, when `last` (K, rule
+/// length, time taken of a finished walk) visited at least [`CALIBRATION_MIN_CLASSES`], that
+/// walk's own rate, bounded by [`CALIBRATION_MAX_FACTOR`].
+///
+/// ```
+/// use subdepth_web::jobs::expected_walk_time;
+/// use web_time::Duration;
+/// // weissman6 at K = 20: the benchmark's half second.
+/// let t = expected_walk_time(20, 6, None);
+/// assert!(t > Duration::from_millis(250) && t < Duration::from_secs(1));
+/// ```
+pub fn expected_walk_time(
+    k: usize,
+    len: usize,
+    last: Option<(usize, usize, Duration)>,
+) -> Duration {
+    let base = CLASS_COST_PER_ENTRY.as_secs_f64();
+    let cost = match last {
+        Some((k_last, len_last, t)) if walk_classes(k_last) >= CALIBRATION_MIN_CLASSES => {
+            let measured = t.as_secs_f64() / (walk_classes(k_last) * len_last.max(1) as f64);
+            measured.clamp(base / CALIBRATION_MAX_FACTOR, base * CALIBRATION_MAX_FACTOR)
+        }
+        _ => base,
+    };
+    Duration::from_secs_f64((walk_classes(k) * len.max(1) as f64 * cost).min(1e9))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn secs(t: Duration) -> f64 {
+        t.as_secs_f64()
+    }
+
+    #[test]
+    fn estimate_is_the_benchmarks_rate_without_a_long_walk() {
+        // weissman6 K = 20: about 0.5 s natively (the benchmark); within a factor 2.
+        let t = secs(expected_walk_time(20, 6, None));
+        assert!((0.25..=1.0).contains(&t), "{t} s");
+        // The review's case: a K = 2 walk that took 0.43 s (start-up). The old estimate scaled
+        // it by 2^18 to 1866 min; a walk that short does not calibrate.
+        let t = secs(expected_walk_time(
+            20,
+            6,
+            Some((2, 6, Duration::from_millis(427))),
+        ));
+        assert!((0.25..=1.0).contains(&t), "{t} s");
+    }
+
+    #[test]
+    fn a_long_walk_calibrates_the_estimate() {
+        // wasm twice as slow as native: 60 ms for weissman6 at K = 16 → 16 × 60 ms at K = 20.
+        let t = secs(expected_walk_time(
+            20,
+            6,
+            Some((16, 6, Duration::from_millis(60))),
+        ));
+        assert!((t - 0.96).abs() < 0.01, "{t} s");
+        // The same rate from a walk of 4-point rules carries over to 6 entries.
+        let t = secs(expected_walk_time(
+            20,
+            6,
+            Some((16, 4, Duration::from_millis(40))),
+        ));
+        assert!((t - 0.96).abs() < 0.01, "{t} s");
+        // Each +1 doubles; twice the entries, twice the time.
+        let a = secs(expected_walk_time(18, 6, None));
+        assert!((secs(expected_walk_time(19, 6, None)) / a - 2.0).abs() < 1e-9);
+        assert!((secs(expected_walk_time(18, 12, None)) / a - 2.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn an_odd_walk_moves_the_estimate_by_a_bounded_factor() {
+        let base = secs(expected_walk_time(20, 6, None));
+        let slow = secs(expected_walk_time(
+            20,
+            6,
+            Some((16, 6, Duration::from_secs(100))),
+        ));
+        assert!((slow / base - CALIBRATION_MAX_FACTOR).abs() < 1e-9);
+        let fast = secs(expected_walk_time(20, 6, Some((16, 6, Duration::ZERO))));
+        assert!((base / fast - CALIBRATION_MAX_FACTOR).abs() < 1e-9);
     }
 }
