@@ -520,6 +520,43 @@ await attempt("at 390 px every table is fully reachable by scrolling", async () 
   await p.close();
 });
 
+// A finger swipe on a phone: touch events (CDP, with touch emulation so that the page knows
+// it is on a touch screen, as a phone's browser does) scroll egui's page scroll area, from the
+// first swipe on, without the browser's passive-listener errors.
+async function swipe(cdp, page, x, y0, y1, steps = 20) {
+  await cdp.send("Input.dispatchTouchEvent", { type: "touchStart", touchPoints: [{ x, y: y0 }] });
+  for (let i = 1; i <= steps; i++) {
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchMove", touchPoints: [{ x, y: y0 + ((y1 - y0) * i) / steps }] });
+    await page.waitForTimeout(16);
+  }
+  await cdp.send("Input.dispatchTouchEvent", { type: "touchEnd", touchPoints: [] });
+  await page.waitForTimeout(600);
+}
+
+await attempt("at 390 px a finger swipe scrolls the page", async () => {
+  const p = await context.newPage();
+  watch(p, "phone-touch");
+  await p.setViewportSize({ width: 390, height: 844 });
+  const cdp = await context.newCDPSession(p);
+  await cdp.send("Emulation.setTouchEmulationEnabled", { enabled: true, maxTouchPoints: 1 });
+  await openReady(p, base + "#scheme=weissman6");
+  await shownState(p);
+  await p.waitForTimeout(300);
+  const before = (await widgets(p)).K;
+  await swipe(cdp, p, 200, 700, 300);
+  const up = (await widgets(p)).K;
+  await swipe(cdp, p, 200, 300, 500);
+  const down = (await widgets(p)).K;
+  await p.screenshot({ path: path.join(artifacts, "phone-touch-swiped.png") });
+  const moved = before && up && down ? [before[1] - up[1], down[1] - up[1]] : null;
+  check(
+    "at 390 px a finger swipe scrolls the page",
+    moved && moved[0] > 300 && moved[0] < 500 && moved[1] > 100 && moved[1] < 300,
+    JSON.stringify({ before, up, down }),
+  );
+  await p.close();
+});
+
 await attempt("the DOM mirror holds the D_k0 table of the shown scheme", async () => {
   const p = await context.newPage();
   watch(p, "mirror");

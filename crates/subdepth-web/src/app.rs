@@ -329,6 +329,7 @@ impl CalcApp {
             } else {
                 egui::ScrollArea::vertical()
                     .id_salt("page")
+                    .scroll_source(crate::widgets::scroll_source(ui))
                     .auto_shrink([false, false])
                     .show(ui, |ui| {
                         self.inputs(ui);
@@ -348,6 +349,7 @@ impl CalcApp {
         ui.scope_builder(egui::UiBuilder::new().max_rect(left), |ui| {
             egui::ScrollArea::vertical()
                 .id_salt("inputs")
+                .scroll_source(crate::widgets::scroll_source(ui))
                 .auto_shrink([false, false])
                 .show(ui, |ui| {
                     ui.set_width(left_w - 14.0);
@@ -362,6 +364,7 @@ impl CalcApp {
         ui.scope_builder(egui::UiBuilder::new().max_rect(right), |ui| {
             egui::ScrollArea::vertical()
                 .id_salt("results")
+                .scroll_source(crate::widgets::scroll_source(ui))
                 .auto_shrink([false, false])
                 .show(ui, |ui| {
                     ui.set_width(right.width() - 14.0);

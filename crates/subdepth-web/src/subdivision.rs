@@ -509,6 +509,7 @@ impl CalcApp {
         let mut pin = None;
         egui::ScrollArea::horizontal()
             .id_salt("measure-scroll")
+            .scroll_source(crate::widgets::scroll_source(ui))
             .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
             .show(ui, |ui| {
                 egui::Grid::new("measure")

@@ -16,6 +16,7 @@ impl CalcApp {
         let mut pin = None;
         let out = egui::ScrollArea::horizontal()
             .id_salt(format!("{id}-scroll"))
+            .scroll_source(crate::widgets::scroll_source(ui))
             .auto_shrink([false, true])
             .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
             .show(ui, |ui| {

@@ -69,11 +69,19 @@ pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
         .start(
             canvas,
             eframe::WebOptions::default(),
-            Box::new(move |_cc| Ok(Box::new(WebApp::new(&hash)))),
+            Box::new(move |cc| {
+                crate::widgets::set_touch_screen(&cc.egui_ctx, touch_screen());
+                Ok(Box::new(WebApp::new(&hash)))
+            }),
         )
         .await?;
     RUNNER.with(|r| *r.borrow_mut() = Some(runner));
     Ok(())
+}
+
+/// Whether the browser has a touch screen (`navigator.maxTouchPoints > 0`).
+fn touch_screen() -> bool {
+    web_sys::window().is_some_and(|w| w.navigator().max_touch_points() > 0)
 }
 
 fn location_hash() -> String {

@@ -71,3 +71,31 @@ pub fn mark_error(ui: &egui::Ui, resp: &egui::Response, bad: bool) {
 pub fn place(name: &str, rect: egui::Rect) {
     crate::api::place(name, [rect.min.x, rect.min.y, rect.width(), rect.height()]);
 }
+
+fn touch_screen_id() -> egui::Id {
+    egui::Id::unique("subdepth-touch-screen")
+}
+
+/// Says whether the page runs on a touch screen (the browser knows before the first touch:
+/// `navigator.maxTouchPoints`). egui's default enables drag-to-scroll only once it has seen a
+/// touch event, too late for the first swipe, whose press found no scroll area to drag.
+pub fn set_touch_screen(ctx: &egui::Context, on: bool) {
+    ctx.data_mut(|d| d.insert_temp(touch_screen_id(), on));
+}
+
+/// The scroll source of the page's scroll areas: on a touch screen, dragging the content
+/// scrolls from the first swipe on ([`set_touch_screen`]); otherwise egui's default.
+pub fn scroll_source(ui: &egui::Ui) -> egui::scroll_area::ScrollSource {
+    let touch = ui
+        .ctx()
+        .data(|d| d.get_temp::<bool>(touch_screen_id()))
+        .unwrap_or(false);
+    egui::scroll_area::ScrollSource {
+        drag: if touch {
+            egui::scroll_area::DragScroll::Always
+        } else {
+            egui::scroll_area::DragScroll::OnTouch
+        },
+        ..Default::default()
+    }
+}

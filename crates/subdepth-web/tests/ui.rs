@@ -667,3 +667,33 @@ fn phone_tables_scroll_sideways() {
         place("table-depth-last")
     );
 }
+
+/// On a touch screen (as the browser reports before any touch) the first drag of the page
+/// scrolls it; on a desktop without touches a mouse drag selects nothing and scrolls nothing.
+#[test]
+fn phone_page_scrolls_by_dragging_on_a_touch_screen() {
+    for touch in [false, true] {
+        let mut h = harness_sized(CalcApp::from_fragment("#scheme=weissman6"), 390.0, 844.0);
+        subdepth_web::widgets::set_touch_screen(&h.ctx, touch);
+        h.run();
+        let before = h.get_by_label("K (largest k0)").rect();
+        let x = 200.0;
+        h.drag_at(egui::pos2(x, 700.0));
+        h.run();
+        for y in [650.0, 550.0, 450.0, 350.0, 300.0] {
+            h.hover_at(egui::pos2(x, y));
+            h.run();
+        }
+        h.drop_at(egui::pos2(x, 300.0));
+        h.run();
+        let moved = before.top() - h.get_by_label("K (largest k0)").rect().top();
+        if touch {
+            assert!(
+                (300.0..=500.0).contains(&moved),
+                "scrolled by the drag: {moved}"
+            );
+        } else {
+            assert!(moved.abs() < 1.0, "no drag-to-scroll with a mouse: {moved}");
+        }
+    }
+}
