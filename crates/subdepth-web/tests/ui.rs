@@ -187,12 +187,16 @@ fn k_says_its_cap_and_asks_before_a_long_walk() {
     let mut h = harness(CalcApp::default());
     h.run();
     retype(&mut h, "K (largest k0)", "30");
+    h.key_press(Key::Enter);
+    h.run();
     assert_eq!(h.state().settings.k0, 5, "no silent clamp");
     assert!(
         has_containing(&h, "k0 must be between 1 and 22"),
         "the core's cap"
     );
     retype(&mut h, "K (largest k0)", "19");
+    h.key_press(Key::Enter);
+    h.run();
     assert_eq!(h.state().settings.k0, 5, "waits for the confirmation");
     assert!(has_containing(
         &h,
@@ -207,6 +211,106 @@ fn k_says_its_cap_and_asks_before_a_long_walk() {
     h.get_by_label("K + 1").click();
     h.run();
     assert_eq!(h.state().settings.k0, 6);
+}
+
+/// Typing "20" passes through "2": the K field applies its text only when the edit is committed
+/// (Enter or focus loss), so no K = 2 walk starts on the way, and K = 20 still asks first.
+#[test]
+fn k_applies_when_the_edit_is_committed() {
+    let mut h = harness(CalcApp::default());
+    h.run();
+    h.get_by_label("K (largest k0)").focus();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.run();
+    h.get_by_label("K (largest k0)").type_text("2");
+    h.run();
+    assert_eq!(
+        h.state().settings.k0,
+        5,
+        "no walk for the intermediate K = 2"
+    );
+    assert_eq!(
+        h.state().report().map(|r| r.k0),
+        Some(5),
+        "the K = 5 table stays"
+    );
+    h.get_by_label("K (largest k0)").type_text("0");
+    h.run();
+    assert_eq!(h.state().settings.k0, 5, "not applied while typing");
+    assert!(!has_containing(&h, "K = 20 walks"), "no confirmation yet");
+    h.key_press(Key::Enter);
+    h.run();
+    assert_eq!(
+        h.state().settings.k0,
+        5,
+        "K = 20 waits for the confirmation"
+    );
+    assert!(has_containing(
+        &h,
+        "K = 20 walks 2^21 residue classes: about"
+    ));
+    h.get_by_label("Keep K = 5").click();
+    h.run();
+    // A cheap K applies on Enter at once.
+    retype(&mut h, "K (largest k0)", "7");
+    assert_eq!(h.state().settings.k0, 5, "still typing");
+    h.key_press(Key::Enter);
+    h.run();
+    assert_eq!(h.state().settings.k0, 7, "applied on Enter");
+}
+
+/// weissman6's 6-entry rules at desktop and phone widths: the entries form aligned columns
+/// with full rows (balanced), each field inside the window, and + and − stay together on
+/// the row of the last entry or on a row of their own (never − alone on a row).
+#[test]
+fn six_point_rules_wrap_cleanly() {
+    for (w, h) in [
+        (1400.0, 1000.0),
+        (1280.0, 900.0),
+        (1100.0, 900.0),
+        (900.0, 900.0),
+        (390.0, 844.0),
+    ] {
+        let mut hs = harness_sized(CalcApp::from_fragment("#scheme=weissman6"), w, h);
+        hs.run();
+        for name in ["a0", "a1"] {
+            let field = |i: usize| hs.get_by_label(&format!("{name}[{i}]")).rect();
+            let rects: Vec<egui::Rect> = (0..6).map(field).collect();
+            let per_row = rects
+                .iter()
+                .filter(|r| (r.top() - rects[0].top()).abs() < 1.0)
+                .count();
+            assert!(
+                per_row >= 1 && 6 % per_row == 0 || per_row >= 4,
+                "{w}: {per_row} per row"
+            );
+            for (i, r) in rects.iter().enumerate() {
+                let first = rects[i % per_row];
+                assert!(
+                    (r.left() - first.left()).abs() < 0.5,
+                    "{w} {name}[{i}] aligned in its column"
+                );
+                assert!(r.right() <= w, "{w} {name}[{i}] inside the window");
+                assert!(r.width() >= 70.0, "{w} {name}[{i}] wide enough");
+            }
+            let add = hs.get_by_label(&format!("Add an entry to {name}")).rect();
+            let remove = hs
+                .get_by_label(&format!("Remove the last entry of {name}"))
+                .rect();
+            assert!(
+                (add.center().y - remove.center().y).abs() < 1.0,
+                "{w} {name}: + and − together"
+            );
+            let last = rects[5];
+            let on_last = (add.center().y - last.center().y).abs() < 4.0;
+            let own_row = add.top() >= last.bottom() && add.left() <= rects[0].left() + 1.0;
+            assert!(
+                on_last || own_row,
+                "{w} {name}: the buttons after the last entry: {add:?} {last:?}"
+            );
+        }
+    }
 }
 
 #[test]
@@ -562,4 +666,34 @@ fn phone_tables_scroll_sideways() {
         "reached by scrolling sideways: {:?}",
         place("table-depth-last")
     );
+}
+
+/// On a touch screen (as the browser reports before any touch) the first drag of the page
+/// scrolls it; on a desktop without touches a mouse drag selects nothing and scrolls nothing.
+#[test]
+fn phone_page_scrolls_by_dragging_on_a_touch_screen() {
+    for touch in [false, true] {
+        let mut h = harness_sized(CalcApp::from_fragment("#scheme=weissman6"), 390.0, 844.0);
+        subdepth_web::widgets::set_touch_screen(&h.ctx, touch);
+        h.run();
+        let before = h.get_by_label("K (largest k0)").rect();
+        let x = 200.0;
+        h.drag_at(egui::pos2(x, 700.0));
+        h.run();
+        for y in [650.0, 550.0, 450.0, 350.0, 300.0] {
+            h.hover_at(egui::pos2(x, y));
+            h.run();
+        }
+        h.drop_at(egui::pos2(x, 300.0));
+        h.run();
+        let moved = before.top() - h.get_by_label("K (largest k0)").rect().top();
+        if touch {
+            assert!(
+                (300.0..=500.0).contains(&moved),
+                "scrolled by the drag: {moved}"
+            );
+        } else {
+            assert!(moved.abs() < 1.0, "no drag-to-scroll with a mouse: {moved}");
+        }
+    }
 }
