@@ -139,6 +139,8 @@ export async function startTimeline(page) {
         dk: s.depth_request?.k0 ?? null,
         w: s.constants?.scheme?.params?.w ?? null,
         fraction: s.fraction ?? null,
+        // The w of the request the page is computing (not of the table it shows).
+        rw: s.request?.params?.w ?? null,
       });
       last = now;
       requestAnimationFrame(tick);

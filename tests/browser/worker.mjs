@@ -94,23 +94,38 @@ await attempt("K = 20 through the K field: rows stream in before the walk ends",
 });
 
 await attempt("changing w during a K = 20 walk cancels it: the final table is the new w's", async () => {
-  // Start a new K = 20 walk by changing w, then change w again while it runs.
-  await typeInto(page, "param-w", "1/64");
-  await until(page, (s) => s.status === "running", 20000, "the walk for w = 1/64 to start");
-  await startTimeline(page);
-  const before = await state(page);
-  await typeInto(page, "param-w", "1/128");
-  const s = await until(page, (s) => s.status === "done" && s.constants?.scheme?.params?.w === "1/128" && s.constants?.k0 === 20, 600000, "the table for w = 1/128");
-  const frames = await stopTimeline(page);
-  // Once the final w's walk started, no table of w = 1/64 at K = 20 ever finished.
-  const stale = frames.find((f) => f.w === "1/64" && f.c === "done" && f.k === 20);
-  check(
-    "changing w during a K = 20 walk cancels it: the final table is the new w's",
-    before.constants_status === "running" && !stale && s.request?.params?.w === "1/128" && s.constants.curve.length === 20 && s.depth?.rows?.length === 20,
-    JSON.stringify({ stale, w: s.constants?.scheme?.params, rows: s.constants?.curve?.length }),
-  );
-  const direct = await page.evaluate(async (req) => JSON.parse(await window.subdepth.run({ constants: req })), s.request);
-  check("the new w's table equals the core's answer", JSON.stringify(direct) === JSON.stringify(s.constants));
+  // Start a new K = 20 walk by changing w, then change w again while it runs. On a loaded
+  // machine the first walk can end before the page has read the second w; that run says nothing
+  // about cancelling, so it is tried again with other values (at most three times).
+  const name = "changing w during a K = 20 walk cancels it: the final table is the new w's";
+  let detail = "";
+  for (const [w1, w2] of [["1/64", "1/128"], ["1/96", "1/160"], ["1/48", "1/200"]]) {
+    await typeInto(page, "param-w", w1);
+    await until(page, (s) => s.status === "running" && s.request?.params?.w === w1, 20000, `the walk for w = ${w1} to start`);
+    await startTimeline(page);
+    const before = await state(page);
+    await typeInto(page, "param-w", w2);
+    const s = await until(page, (s) => s.status === "done" && s.constants?.scheme?.params?.w === w2 && s.constants?.k0 === 20, 600000, `the table for w = ${w2}`);
+    const frames = await stopTimeline(page);
+    // The first frame whose request is no longer w1: from there on, w1's walk must never finish.
+    const change = frames.findIndex((f) => f.rw !== null && f.rw !== w1);
+    const finishedFirst = frames.slice(0, change < 0 ? frames.length : change).some((f) => f.w === w1 && f.c === "done" && f.k === 20);
+    if (before.constants_status !== "running" || change < 0 || finishedFirst) {
+      detail = JSON.stringify({ before: before.constants_status, change, finishedFirst });
+      continue;
+    }
+    const stale = frames.slice(change).find((f) => f.w === w1 && f.c === "done" && f.k === 20);
+    check(
+      name,
+      !stale && s.request?.params?.w === w2 && s.constants.curve.length === 20 && s.depth?.rows?.length === 20,
+      JSON.stringify({ stale, w: s.constants?.scheme?.params, rows: s.constants?.curve?.length }),
+    );
+    const direct = await page.evaluate(async (req) => JSON.parse(await window.subdepth.run({ constants: req })), s.request);
+    check("the new w's table equals the core's answer", JSON.stringify(direct) === JSON.stringify(s.constants));
+    return;
+  }
+  check(name, false, `the first walk ended before every change of w: ${detail}`);
+  check("the new w's table equals the core's answer", false, "not reached");
 });
 
 await attempt("Cancel stops the walk and says so", async () => {
