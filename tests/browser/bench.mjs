@@ -115,7 +115,9 @@ await browser.close();
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), "subdepth-bench-"));
 const nc = timeCli(cliArgs("constants", done.request, dir));
 const nd = timeCli(cliArgs("depth", done.depth_request, dir));
-const same = JSON.stringify(JSON.parse(nc.out)) === JSON.stringify(done.constants);
+// The CLI adds the rate bracket (`rate`), which the page does not compute: compare the rest.
+const withoutRate = (r) => { const { rate, ...rest } = r; return rest; };
+const same = JSON.stringify(withoutRate(JSON.parse(nc.out))) === JSON.stringify(withoutRate(done.constants));
 fs.rmSync(dir, { recursive: true, force: true });
 
 const r1 = (x) => Math.round(x);
