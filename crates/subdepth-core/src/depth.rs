@@ -331,26 +331,7 @@ impl SoundTail {
             return Ok(None);
         }
         let ok = |n: u64| self.baseline_tail(k0, n).expect("contractive") <= *target;
-        if ok(0) {
-            return Ok(Some(0));
-        }
-        let mut hi = 1u64;
-        while !ok(hi) {
-            if hi > MAX_STEPS {
-                return Err(DepthError::TooDeep(crate::expr::format_exact(target)));
-            }
-            hi *= 2;
-        }
-        let mut lo = hi / 2; // !ok(lo)
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            if ok(mid) {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        Ok(Some(hi))
+        least_step(ok, target)
     }
 
     /// The sharper bound of row `k0` at `n`: `min_{k*} (Σ_{i<k*} s_{n+i}) / (1 − D_{k*})` over
@@ -674,26 +655,7 @@ impl BaselineRow {
             f64::NAN
         };
         let ok = |n: u64| self.ok(dk, n, target, ln_t);
-        if ok(0) {
-            return Ok(Some(0));
-        }
-        let mut hi = 1u64;
-        while !ok(hi) {
-            if hi > MAX_STEPS {
-                return Err(DepthError::TooDeep(crate::expr::format_exact(target)));
-            }
-            hi *= 2;
-        }
-        let mut lo = hi / 2; // !ok(lo)
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            if ok(mid) {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        Ok(Some(hi))
+        least_step(ok, target)
     }
 }
 
@@ -846,4 +808,29 @@ impl<'a> SharpSeq<'a> {
         }
         best
     }
+}
+
+/// The least `n ≥ 0` with `ok(n)`, for a predicate that is monotone in `n` (a tail bound that
+/// only shrinks as `n` grows): doubling, then bisection. `TooDeep` past [`MAX_STEPS`].
+fn least_step(ok: impl Fn(u64) -> bool, target: &BigRational) -> Result<Option<u64>, DepthError> {
+    if ok(0) {
+        return Ok(Some(0));
+    }
+    let mut hi = 1u64;
+    while !ok(hi) {
+        if hi > MAX_STEPS {
+            return Err(DepthError::TooDeep(crate::expr::format_exact(target)));
+        }
+        hi *= 2;
+    }
+    let mut lo = hi / 2; // !ok(lo)
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(Some(hi))
 }
