@@ -7,30 +7,14 @@ import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
+import { checks } from "./ui.mjs";
 
 const base = process.argv[2] || "http://127.0.0.1:8080/";
 const here = path.dirname(fileURLToPath(import.meta.url));
 const artifacts = path.join(here, "artifacts");
 fs.mkdirSync(artifacts, { recursive: true });
 
-let passed = 0;
-let failed = 0;
-function check(name, ok, detail = "") {
-  if (ok) {
-    passed++;
-    console.log(`ok - ${name}`);
-  } else {
-    failed++;
-    console.log(`not ok - ${name}${detail ? ": " + detail : ""}`);
-  }
-}
-async function attempt(name, f) {
-  try {
-    await f();
-  } catch (e) {
-    check(name, false, String(e && e.stack ? e.stack.split("\n")[0] : e));
-  }
-}
+const { check, attempt, finish } = checks();
 
 const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), "subdepth-chromium-"));
 const context = await chromium.launchPersistentContext(userDataDir, {
@@ -583,5 +567,4 @@ check("no console errors", consoleErrors.length === 0, consoleErrors.join(" | ")
 await context.close();
 fs.rmSync(userDataDir, { recursive: true, force: true });
 console.log(`screenshots in ${path.relative(process.cwd(), artifacts) || artifacts}`);
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed === 0 ? 0 : 1);
+finish();

@@ -163,3 +163,31 @@ export function stats(xs) {
   const r = (x) => Math.round(x * 10) / 10;
   return { n: v.length, median: r(at(0.5)), p90: r(at(0.9)), max: r(v[v.length - 1]) };
 }
+
+// The checks' tally: `check` prints one TAP-like line per check, `attempt` runs a block of checks
+// and counts an exception as a failed check, `finish` prints `N passed, N failed` and exits.
+export function checks() {
+  let passed = 0;
+  let failed = 0;
+  const check = (name, ok, detail = "") => {
+    if (ok) {
+      passed++;
+      console.log(`ok - ${name}`);
+    } else {
+      failed++;
+      console.log(`not ok - ${name}${detail ? ": " + detail : ""}`);
+    }
+  };
+  const attempt = async (name, f) => {
+    try {
+      await f();
+    } catch (e) {
+      check(name, false, String(e && e.stack ? e.stack.split("\n").slice(0, 2).join(" ") : e));
+    }
+  };
+  const finish = () => {
+    console.log(`${passed} passed, ${failed} failed`);
+    process.exit(failed === 0 ? 0 : 1);
+  };
+  return { check, attempt, finish };
+}

@@ -6,31 +6,14 @@
 import fs from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { launch, openReady, setK, sleep, startTimeline, state, stopTimeline, typeInto, click, until } from "./ui.mjs";
+import { checks, launch, openReady, setK, sleep, startTimeline, state, stopTimeline, typeInto, click, until } from "./ui.mjs";
 
 const base = process.argv[2] || "http://127.0.0.1:8080/";
 const here = path.dirname(fileURLToPath(import.meta.url));
 const artifacts = path.join(here, "artifacts");
 fs.mkdirSync(artifacts, { recursive: true });
 
-let passed = 0;
-let failed = 0;
-function check(name, ok, detail = "") {
-  if (ok) {
-    passed++;
-    console.log(`ok - ${name}`);
-  } else {
-    failed++;
-    console.log(`not ok - ${name}${detail ? ": " + detail : ""}`);
-  }
-}
-async function attempt(name, f) {
-  try {
-    await f();
-  } catch (e) {
-    check(name, false, String(e && e.stack ? e.stack.split("\n").slice(0, 2).join(" ") : e));
-  }
-}
+const { check, attempt, finish } = checks();
 
 const browser = await launch();
 const consoleErrors = [];
@@ -166,5 +149,4 @@ await attempt("the served wasm is compressed", async () => {
 
 check("no console errors", consoleErrors.length === 0, consoleErrors.join(" | "));
 await browser.close();
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed === 0 ? 0 : 1);
+finish();
