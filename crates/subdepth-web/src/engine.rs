@@ -53,13 +53,22 @@ use crate::worker::{Command, Update, WireState};
 /// or without a worker); the rest of a 16 ms frame is for drawing.
 pub const FRAME_BUDGET: Duration = Duration::from_millis(6);
 
+mod later;
 mod pooled;
 mod repaint;
+
+pub use later::READ_BUDGET;
 
 #[cfg(target_arch = "wasm32")]
 pub(crate) use repaint::wake;
 use repaint::{POLL_STATS, REPAINT};
 pub use repaint::{PROGRESS_REPAINT, PollStats, poll_stats, reset_poll_stats, set_repaint_context};
+
+#[cfg(target_arch = "wasm32")]
+thread_local! {
+    /// Whether [`Engine::warm_up`] has run on this thread.
+    static WARMED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
 
 /// A job of the engine (at most one per kind).
 struct EngineJob {
@@ -130,6 +139,8 @@ pub struct Engine {
     lanes: Vec<Option<Box<dyn Lane>>>,
     /// Whether a missing lane is started as a Web Worker (else on this thread).
     workers: bool,
+    /// Main-thread work queued for the next polls.
+    later: later::Queue,
 }
 
 impl Default for Engine {
@@ -146,12 +157,17 @@ impl Engine {
         let (lanes, workers) = (crate::lanes::worker_count(), true);
         #[cfg(not(target_arch = "wasm32"))]
         let (lanes, workers) = (1, false);
+        #[cfg(target_arch = "wasm32")]
+        if WARMED.with(|w| !w.replace(true)) {
+            Engine::warm_up();
+        }
         Engine {
             jobs: Vec::new(),
             next_id: 1,
             budget: FRAME_BUDGET,
             lanes: (0..lanes).map(|_| None).collect(),
             workers,
+            later: Default::default(),
         }
     }
 
@@ -169,6 +185,7 @@ impl Engine {
             budget,
             lanes: (0..n.max(1)).map(|_| None).collect(),
             workers: false,
+            later: Default::default(),
         }
     }
 
@@ -307,7 +324,7 @@ impl Engine {
             self.reattach();
         }
         // Refusals come back at once from a lane on this thread.
-        self.read(Duration::ZERO);
+        self.read(Duration::ZERO, Instant::now());
     }
 
     /// Stops the job of `kind` (its state becomes `Cancelled`, keeping the rows finished so far).
@@ -344,15 +361,21 @@ impl Engine {
     /// should repaint (something changed, or a job is still running).
     pub fn poll(&mut self) -> bool {
         let t0 = Instant::now();
+        let deadline = t0 + READ_BUDGET;
         let here = self
             .lanes
             .iter()
             .flatten()
             .filter(|l| l.busy_here())
             .count();
-        let changed = self.read(self.budget / here.max(1) as u32);
+        // Queued work first (one step at least, so it cannot starve), then the lanes'
+        // messages, then more queued work while the budget lasts.
+        let mut changed = self.run_later(deadline, true);
+        changed |= self.read(self.budget / here.max(1) as u32, deadline);
+        changed |= self.run_later(deadline, false);
         POLL_STATS.with(|s| s.borrow_mut().record(t0.elapsed(), self.busy()));
-        if changed || self.lanes.iter().flatten().any(|l| l.busy_here()) {
+        let left = !self.later.is_empty() || self.lanes.iter().flatten().any(|l| l.pending());
+        if changed || left || self.lanes.iter().flatten().any(|l| l.busy_here()) {
             return true;
         }
         if !self.busy() {
@@ -370,13 +393,19 @@ impl Engine {
         })
     }
 
-    /// Takes every lane's updates (a lane on this thread computes `budget` first); a lane that
-    /// stopped fails its running jobs (the next request starts a new one).
-    fn read(&mut self, budget: Duration) -> bool {
+    /// Takes every lane's updates: a lane on this thread first computes for `local`; a
+    /// worker's messages are read until `deadline` (the rest wait for the next poll). A lane
+    /// that stopped fails its running jobs (the next request starts a new one).
+    fn read(&mut self, local: Duration, deadline: Instant) -> bool {
         let mut changed = false;
         for i in 0..self.lanes.len() {
             let Some(lane) = self.lanes[i].as_mut() else {
                 continue;
+            };
+            let budget = if lane.busy_here() {
+                local
+            } else {
+                deadline.saturating_duration_since(Instant::now())
             };
             let (updates, dead) = lane.take(budget);
             for u in updates {

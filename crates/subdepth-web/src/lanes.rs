@@ -17,6 +17,10 @@ pub trait Lane {
     /// Whether this lane computes on the calling thread (then the engine must keep polling
     /// while it is busy).
     fn busy_here(&self) -> bool;
+    /// Whether messages are waiting that the last [`Lane::take`] left for lack of time.
+    fn pending(&self) -> bool {
+        false
+    }
 }
 
 /// A scheduler on the calling thread, `budget` per [`Lane::take`].
@@ -146,17 +150,33 @@ mod web {
             }
         }
 
-        /// The messages received since the last call, parsed.
-        fn take(&mut self, _: Duration) -> (Vec<Update>, Option<String>) {
+        /// The messages received since the last call, parsed in order for about `budget`
+        /// (parsing a message of rows costs milliseconds; those left are read at the next
+        /// call, [`Lane::pending`]).
+        fn take(&mut self, budget: Duration) -> (Vec<Update>, Option<String>) {
+            let deadline = web_time::Instant::now() + budget;
             let mut i = self.inbox.borrow_mut();
             let mut out = Vec::new();
-            for m in std::mem::take(&mut i.messages) {
-                match serde_json::from_str::<Vec<Update>>(&m) {
+            let mut read = 0;
+            while read < i.messages.len() && web_time::Instant::now() < deadline {
+                match serde_json::from_str::<Vec<Update>>(&i.messages[read]) {
                     Ok(u) => out.extend(u),
                     Err(e) => log::warn!("bad message from a worker: {e}"),
                 }
+                read += 1;
             }
-            (out, i.dead.take())
+            i.messages.drain(..read);
+            // A stopped worker's jobs fail only once its last messages are read.
+            let dead = if i.messages.is_empty() {
+                i.dead.take()
+            } else {
+                None
+            };
+            (out, dead)
+        }
+
+        fn pending(&self) -> bool {
+            !self.inbox.borrow().messages.is_empty()
         }
 
         fn busy_here(&self) -> bool {
@@ -168,5 +188,30 @@ mod web {
         fn drop(&mut self) {
             self.worker.terminate();
         }
+    }
+}
+
+/// A [`LocalLane`] whose commands and updates go through their JSON text both ways, as a
+/// worker's do ([`crate::engine::Engine::warm_up`] runs the page's decoding paths with it).
+#[derive(Default)]
+pub struct TextLane(LocalLane);
+
+impl Lane for TextLane {
+    fn send(&mut self, c: Command) {
+        let text = serde_json::to_string(&c).unwrap_or_default();
+        self.0.send(serde_json::from_str(&text).unwrap_or(c));
+    }
+
+    fn take(&mut self, budget: Duration) -> (Vec<Update>, Option<String>) {
+        let (updates, dead) = self.0.take(budget);
+        let text = serde_json::to_string(&updates).unwrap_or_default();
+        match serde_json::from_str(&text) {
+            Ok(u) => (u, dead),
+            Err(e) => (Vec::new(), Some(format!("updates do not read back: {e}"))),
+        }
+    }
+
+    fn busy_here(&self) -> bool {
+        self.0.busy_here()
     }
 }

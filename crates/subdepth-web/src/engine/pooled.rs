@@ -3,11 +3,12 @@
 
 use subdepth_core::constants::Constants;
 use subdepth_core::depth_request::DepthRequest;
-use subdepth_core::request::{ConstantsReport, DEFAULT_K0};
+use subdepth_core::request::ConstantsReport;
 
+use super::later::Later;
 use super::{Engine, submit};
 use crate::pool;
-use crate::requests::{DepthFromRequest, EngineRequest, JobKind, JobOutput, JobState};
+use crate::requests::{DepthFromRequest, EngineRequest, JobKind, JobState};
 
 impl Engine {
     /// Depth jobs waiting for a constants walk that was replaced or stopped start again (on
@@ -26,7 +27,7 @@ impl Engine {
 
     /// Gives the depth jobs waiting for the constants walk its rows so far (`report`): each
     /// builds its table from them in a worker (rows for a smaller `k0` are shown while the
-    /// walk goes on).
+    /// walk goes on). The posts are queued ([`Later::Send`]), one per poll budget.
     pub(super) fn feed(&mut self, only: JobKind, report: &ConstantsReport) {
         let n = self.lanes.len();
         let mut sends = Vec::new();
@@ -54,10 +55,15 @@ impl Engine {
             if !j.lanes.contains(&lane) {
                 j.lanes.push(lane);
             }
-            sends.push((lane, submit(j.id, from)));
+            sends.push(Later::Send {
+                kind: j.kind,
+                id: j.id,
+                lane,
+                command: submit(j.id, from),
+            });
         }
-        for (lane, c) in sends {
-            self.send(lane, c);
+        for s in sends {
+            self.later.push(s);
         }
     }
 
@@ -85,8 +91,9 @@ impl Engine {
         }
     }
 
-    /// A part of a split walk arrived; once all have, the merged constants end a constants job
-    /// or go to a worker to build a depth job's table.
+    /// A part of a split walk arrived; once all have, their merge is queued
+    /// ([`Later::Merge`]: it ends a constants job, or its constants go to a worker to build a
+    /// depth job's table).
     pub(super) fn part_done(&mut self, kind: JobKind, lane: usize, c: Constants) -> bool {
         let Some(job) = self.job_mut(kind) else {
             return false;
@@ -104,41 +111,8 @@ impl Engine {
             job.set_running(f, None);
             return true;
         }
-        let parts: Vec<Constants> = job.parts.take().into_iter().flatten().flatten().collect();
-        let merged = match pool::merge(parts) {
-            Ok(m) => m,
-            Err(e) => {
-                job.end(JobState::Failed(e));
-                return true;
-            }
-        };
-        match job.request.clone() {
-            EngineRequest::Constants(r) => {
-                let report = r.scheme.resolve().map(|(_, info)| {
-                    ConstantsReport::new(info, r.k0.unwrap_or(DEFAULT_K0), merged)
-                });
-                match report {
-                    Ok(report) => {
-                        job.end(JobState::Done(JobOutput::Constants(Box::new(
-                            report.clone(),
-                        ))));
-                        self.follow_constants(Some(report));
-                    }
-                    Err(e) => job.end(JobState::Failed(e.to_string())),
-                }
-            }
-            EngineRequest::Depth(d) => {
-                let id = job.id;
-                job.set_running(1.0, None);
-                let from = EngineRequest::DepthFrom(DepthFromRequest {
-                    request: d,
-                    constants: merged,
-                    last: true,
-                });
-                self.send(lane, submit(id, from));
-            }
-            _ => job.end(JobState::Failed("not a split walk".into())),
-        }
+        let id = job.id;
+        self.later.push(Later::Merge { kind, id });
         true
     }
 }
