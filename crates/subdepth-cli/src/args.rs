@@ -82,6 +82,7 @@ impl SchemeArgs {
             a0: split(&self.a0),
             a1: split(&self.a1),
             pad: self.pad,
+            ..Default::default()
         })
     }
 }

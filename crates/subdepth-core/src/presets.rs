@@ -34,6 +34,9 @@ pub struct Preset {
     pub a0: &'static [&'static str],
     /// The rule `a1` as exact expressions.
     pub a1: &'static [&'static str],
+    /// The rules `a2 … a_{m−1}` of a scheme of arity `m > 2`, as exact expressions (empty for a
+    /// binary scheme); see [`Preset::arity`], [`Preset::rule_texts`].
+    pub more_rules: &'static [&'static [&'static str]],
     /// Free parameters with defaults.
     pub params: &'static [ParamSpec],
     /// Parameter values the paper's tables used where they differ from the default
@@ -100,6 +103,7 @@ pub const PRESETS: &[Preset] = &[
         source: "eq. (28); Chaikin 1974 [14]",
         a0: &["3/4", "1/4"],
         a1: &["1/4", "3/4"],
+        more_rules: &[],
         params: &[],
         paper_params: &[],
     },
@@ -109,6 +113,7 @@ pub const PRESETS: &[Preset] = &[
         source: "eq. (29); Dyn, Levin, Micchelli 1990 [15]. Its rules are those of `bspline3` with the even and odd rules exchanged, which is why D_1 = 3/2",
         a0: &["0", "1/2", "1/2"],
         a1: &["1/8", "3/4", "1/8"],
+        more_rules: &[],
         params: &[],
         paper_params: &[],
     },
@@ -118,6 +123,7 @@ pub const PRESETS: &[Preset] = &[
         source: "eq. (30); Dyn, Floater, Hormann 2004 [16]",
         a0: &["-7/128", "105/128", "35/128", "-5/128"],
         a1: &["-5/128", "35/128", "105/128", "-7/128"],
+        more_rules: &[],
         params: &[],
         paper_params: &[],
     },
@@ -127,6 +133,7 @@ pub const PRESETS: &[Preset] = &[
         source: "eq. (31); Dyn, Levin, Gregory 1987 [17]",
         a0: &["0", "1", "0", "0"],
         a1: &["-w", "1/2 + w", "1/2 + w", "-w"],
+        more_rules: &[],
         params: &[W_DLG],
         paper_params: &[
             (1, "w", "0.154"),
@@ -148,6 +155,7 @@ pub const PRESETS: &[Preset] = &[
             "-1/16 - 3w",
             "w",
         ],
+        more_rules: &[],
         params: &[W_WEISSMAN],
         paper_params: &[
             (1, "w", "0.0195"),
@@ -162,6 +170,7 @@ pub const PRESETS: &[Preset] = &[
         source: "midpoint insertion; the limit is the control polygon itself (γ = 0)",
         a0: &["1", "0"],
         a1: &["1/2", "1/2"],
+        more_rules: &[],
         params: &[],
         paper_params: &[],
     },
@@ -171,6 +180,7 @@ pub const PRESETS: &[Preset] = &[
         source: "Lane, Riesenfeld 1980: f_{2i} = (f_i + 6f_{i+1} + f_{i+2})/8, f_{2i+1} = (f_{i+1} + f_{i+2})/2",
         a0: &["1/8", "3/4", "1/8"],
         a1: &["0", "1/2", "1/2"],
+        more_rules: &[],
         params: &[],
         paper_params: &[],
     },
@@ -180,6 +190,7 @@ pub const PRESETS: &[Preset] = &[
         source: "symbol (1+z)^5/16 in natural indexing: a0 = (5, 10, 1)/16, a1 = (1, 10, 5)/16",
         a0: &["5/16", "10/16", "1/16"],
         a1: &["1/16", "10/16", "5/16"],
+        more_rules: &[],
         params: &[],
         paper_params: &[],
     },
@@ -201,6 +212,18 @@ pub fn preset(name: &str) -> Result<&'static Preset, PresetError> {
 }
 
 impl Preset {
+    /// The arity `m`: 2 plus the number of [`more_rules`](Self::more_rules).
+    pub fn arity(&self) -> usize {
+        2 + self.more_rules.len()
+    }
+
+    /// Every rule's texts, `[a0, a1, a2, …]`.
+    pub fn rule_texts(&self) -> Vec<&'static [&'static str]> {
+        let mut r = vec![self.a0, self.a1];
+        r.extend_from_slice(self.more_rules);
+        r
+    }
+
     /// The bindings of this preset's parameters: defaults overridden by `overrides`
     /// (`("w", "3/40")`).
     pub fn bindings<S: AsRef<str>>(&self, overrides: &[(S, S)]) -> Result<Bindings, PresetError> {
@@ -250,7 +273,11 @@ impl Preset {
     /// ```
     pub fn scheme<S: AsRef<str>>(&self, overrides: &[(S, S)]) -> Result<Scheme, PresetError> {
         let b = self.bindings(overrides)?;
-        Ok(Scheme::parse(self.a0, self.a1, &b, Pad::Refuse)?)
+        Ok(Scheme::parse_rule_texts(
+            &self.rule_texts(),
+            &b,
+            Pad::Refuse,
+        )?)
     }
 
     /// The parameter values the given table of the paper used (docs/PAPER-FINDINGS.md), else defaults.

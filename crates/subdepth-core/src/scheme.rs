@@ -1,119 +1,30 @@
-//! A binary subdivision scheme as two rules `a0`, `a1` (eq. 1), checked against eq. (2).
+//! A subdivision scheme as its rules: `a0`, `a1` for a binary scheme (eq. 1), `a0 … a_{m−1}`
+//! for arity `m ≥ 2` (`p^{k+1}_{m i + e} = Σ_j a_e[j] p^k_{i+j}`), checked against eq. (2).
 
 use std::fmt;
+
+mod rule;
+pub use rule::{MAX_ARITY, MAX_RULE_LEN, Pad, Rule, SchemeError};
 
 use num_rational::BigRational;
 use num_traits::{One, Zero};
 
-use crate::expr::{Bindings, ExprError, format_exact, parse_expr, parse_value, split_list};
+use crate::expr::{Bindings, format_exact, parse_expr, parse_value, split_list};
 use crate::presets::{PresetError, preset};
 
-/// Which of the two rules of eq. (1) an entry belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Rule {
-    /// `a0`: the rule for the even points `f^{k+1}_{2i}`.
-    Even,
-    /// `a1`: the rule for the odd points `f^{k+1}_{2i+1}`.
-    Odd,
-}
-
-impl Rule {
-    /// `a0` or `a1`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Rule::Even => "a0",
-            Rule::Odd => "a1",
-        }
-    }
-}
-
-impl fmt::Display for Rule {
-    /// `a0` or `a1`, as eq. (1) names the rules.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// What [`Scheme::new`] does with two rules of different lengths.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Pad {
-    /// Refuse them ([`SchemeError::LengthMismatch`]): eq. (1) takes both of length `t + 1`.
-    #[default]
-    Refuse,
-    /// Extend the shorter rule with zeros at its end.
-    Zeros,
-}
-
-/// Why a scheme was refused.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[non_exhaustive]
-pub enum SchemeError {
-    /// An entry that does not parse, with its rule and index (`a1[2]: unknown name 'v' at column 7`).
-    #[error("{rule}[{index}]: {source}")]
-    Entry {
-        /// `a0` or `a1`.
-        rule: Rule,
-        /// 0-based index of the entry in its rule.
-        index: usize,
-        /// What was wrong with it.
-        source: ExprError,
-    },
-    /// A rule with no entries.
-    #[error("{rule} is empty: a rule needs at least one coefficient")]
-    EmptyRule {
-        /// `a0` or `a1`.
-        rule: Rule,
-    },
-    /// The two rules have different lengths and padding was not asked for.
-    #[error(
-        "a0 has {len0} entries and a1 has {len1}: eq. (1) takes both of length t+1 (pad the shorter with zeros to accept this)"
-    )]
-    LengthMismatch {
-        /// Length of `a0`.
-        len0: usize,
-        /// Length of `a1`.
-        len1: usize,
-    },
-    /// Eq. (2) fails: a rule does not sum to 1.
-    #[error("{rule} sums to {sum}, but eq. (2) requires each rule to sum to 1")]
-    BadSum {
-        /// `a0` or `a1`.
-        rule: Rule,
-        /// Its exact sum.
-        sum: String,
-    },
-    /// A parameter value given to [`Scheme::from_rules_with`] that does not parse.
-    #[error("parameter {name}: {source}")]
-    Param {
-        /// The parameter's name.
-        name: String,
-        /// What was wrong with its value.
-        source: ExprError,
-    },
-    /// More coefficients than [`MAX_RULE_LEN`].
-    #[error("{rule} has {len} entries; at most {MAX_RULE_LEN} are supported")]
-    TooLong {
-        /// `a0` or `a1`.
-        rule: Rule,
-        /// Its length.
-        len: usize,
-    },
-}
-
-/// The longest rule accepted (t + 1 ≤ 64).
-pub const MAX_RULE_LEN: usize = 64;
-
-/// A binary scheme (eq. 1): `f^{k+1}_{2i+e} = Σ_{m=0}^{t} a_{e,m} f^k_{i+m}` for `e = 0, 1`.
+/// A subdivision scheme of arity `m ≥ 2`: eq. (1) for `m = 2`,
+/// `f^{k+1}_{2i+e} = Σ_{j=0}^{t} a_{e,j} f^k_{i+j}` for `e = 0, 1`, and in general
+/// `f^{k+1}_{m i + e} = Σ_{j=0}^{t} a_e[j] f^k_{i+j}` for `e = 0 … m−1`.
 ///
-/// Both rules have length `t + 1` and sum to 1 (eq. 2); [`Scheme::new`] checks both.
+/// Every rule has length `t + 1` and sums to 1 (eq. 2, for every rule); [`Scheme::new`]
+/// (binary) and [`Scheme::from_rule_vecs`] (any arity) check them.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Scheme {
-    a0: Vec<BigRational>,
-    a1: Vec<BigRational>,
+    rules: Vec<Vec<BigRational>>,
 }
 
 impl Scheme {
-    /// Eq. (1)-(2): a scheme from two exact rules of equal length, each summing to 1.
+    /// Eq. (1)-(2): a binary scheme from two exact rules of equal length, each summing to 1.
     ///
     /// With `pad`, the shorter rule is extended with zeros at its end.
     ///
@@ -125,12 +36,37 @@ impl Scheme {
     /// let bad = Scheme::new(vec![q(1, 2)], vec![q(1, 1)], Pad::Refuse).unwrap_err();
     /// assert_eq!(bad.to_string(), "a0 sums to 1/2, but eq. (2) requires each rule to sum to 1");
     /// ```
-    pub fn new(
-        mut a0: Vec<BigRational>,
-        mut a1: Vec<BigRational>,
-        pad: Pad,
-    ) -> Result<Self, SchemeError> {
-        for (rule, r) in [(Rule::Even, &a0), (Rule::Odd, &a1)] {
+    pub fn new(a0: Vec<BigRational>, a1: Vec<BigRational>, pad: Pad) -> Result<Self, SchemeError> {
+        Scheme::from_rule_vecs(vec![a0, a1], pad)
+    }
+
+    /// Eq. (1)-(2) for arity `m = rules.len() ≥ 2`: the rules `a_0 … a_{m−1}` of
+    /// `f^{k+1}_{m i + e} = Σ_j a_e[j] f^k_{i+j}`, each of length `t + 1` (or padded with zeros
+    /// at the end with [`Pad::Zeros`]) and each summing to 1. Every error names the rule.
+    ///
+    /// ```
+    /// use subdepth_core::{BigRational, Pad, Scheme};
+    /// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+    /// // The ternary 2-point interpolating scheme.
+    /// let t2 = Scheme::from_rule_vecs(
+    ///     vec![vec![q(1, 1), q(0, 1)], vec![q(2, 3), q(1, 3)], vec![q(1, 3), q(2, 3)]], Pad::Refuse,
+    /// ).unwrap();
+    /// assert_eq!(t2.arity(), 3);
+    /// let bad = Scheme::from_rule_vecs(
+    ///     vec![vec![q(1, 1)], vec![q(1, 1)], vec![q(2, 3)]], Pad::Refuse).unwrap_err();
+    /// assert_eq!(bad.to_string(), "a2 sums to 2/3, but eq. (2) requires each rule to sum to 1");
+    /// let one = Scheme::from_rule_vecs(vec![vec![q(1, 1)]], Pad::Refuse).unwrap_err();
+    /// assert!(one.to_string().starts_with("1 rule(s) given"));
+    /// ```
+    pub fn from_rule_vecs(mut rules: Vec<Vec<BigRational>>, pad: Pad) -> Result<Self, SchemeError> {
+        if rules.len() < 2 {
+            return Err(SchemeError::TooFewRules(rules.len()));
+        }
+        if rules.len() > MAX_ARITY {
+            return Err(SchemeError::TooManyRules(rules.len()));
+        }
+        for (e, r) in rules.iter().enumerate() {
+            let rule = Rule::of(e);
             if r.is_empty() {
                 return Err(SchemeError::EmptyRule { rule });
             }
@@ -138,27 +74,37 @@ impl Scheme {
                 return Err(SchemeError::TooLong { rule, len: r.len() });
             }
         }
-        if a0.len() != a1.len() {
+        let n = rules.iter().map(Vec::len).max().expect("two rules");
+        if let Some(e) = rules.iter().position(|r| r.len() != rules[0].len()) {
             if pad == Pad::Refuse {
-                return Err(SchemeError::LengthMismatch {
-                    len0: a0.len(),
-                    len1: a1.len(),
+                return Err(if rules.len() == 2 {
+                    SchemeError::LengthMismatch {
+                        len0: rules[0].len(),
+                        len1: rules[1].len(),
+                    }
+                } else {
+                    SchemeError::RuleLengths {
+                        first: Rule::Even,
+                        first_len: rules[0].len(),
+                        rule: Rule::of(e),
+                        len: rules[e].len(),
+                    }
                 });
             }
-            let n = a0.len().max(a1.len());
-            a0.resize(n, BigRational::zero());
-            a1.resize(n, BigRational::zero());
+            for r in &mut rules {
+                r.resize(n, BigRational::zero());
+            }
         }
-        for (rule, r) in [(Rule::Even, &a0), (Rule::Odd, &a1)] {
+        for (e, r) in rules.iter().enumerate() {
             let sum: BigRational = r.iter().sum();
             if !sum.is_one() {
                 return Err(SchemeError::BadSum {
-                    rule,
+                    rule: Rule::of(e),
                     sum: format_exact(&sum),
                 });
             }
         }
-        Ok(Scheme { a0, a1 })
+        Ok(Scheme { rules })
     }
 
     /// Parses both rules from entry texts, with names bound by `params`.
@@ -175,22 +121,50 @@ impl Scheme {
         params: &Bindings,
         pad: Pad,
     ) -> Result<Self, SchemeError> {
-        let parse_rule = |rule: Rule, texts: &[S]| -> Result<Vec<BigRational>, SchemeError> {
-            texts
-                .iter()
-                .enumerate()
-                .map(|(index, t)| {
-                    parse_expr(t.as_ref(), params).map_err(|source| SchemeError::Entry {
-                        rule,
-                        index,
-                        source,
-                    })
-                })
-                .collect()
-        };
-        let r0 = parse_rule(Rule::Even, a0)?;
-        let r1 = parse_rule(Rule::Odd, a1)?;
+        let r0 = parse_rule(Rule::Even, a0, params)?;
+        let r1 = parse_rule(Rule::Odd, a1, params)?;
         Scheme::new(r0, r1, pad)
+    }
+
+    /// Parses `m` rules from entry texts (`rules[e][j]` is the text of `a_e[j]`), with names
+    /// bound by `params`; the m-ary [`Scheme::parse`].
+    ///
+    /// ```
+    /// use subdepth_core::{Pad, Scheme, expr::Bindings};
+    /// let rules = [vec!["1", "0"], vec!["2/3", "1/3"], vec!["1/3", "v"]];
+    /// let err = Scheme::parse_rule_texts(&rules, &Bindings::new(), Pad::Refuse).unwrap_err();
+    /// assert_eq!(err.to_string(), "a2[1]: unknown name 'v' at column 1");
+    /// ```
+    pub fn parse_rule_texts<S: AsRef<str>, R: AsRef<[S]>>(
+        rules: &[R],
+        params: &Bindings,
+        pad: Pad,
+    ) -> Result<Self, SchemeError> {
+        let parsed = rules
+            .iter()
+            .enumerate()
+            .map(|(e, texts)| parse_rule(Rule::of(e), texts.as_ref(), params))
+            .collect::<Result<Vec<_>, _>>()?;
+        Scheme::from_rule_vecs(parsed, pad)
+    }
+
+    /// Parses `m` rules written as one text, `"a0; a1; a2"`: semicolons between rules, commas
+    /// between the entries of a rule ([`split_rules`]); names bound by `params`.
+    ///
+    /// ```
+    /// use subdepth_core::{Pad, Scheme, expr::Bindings};
+    /// let b = Bindings::new();
+    /// let t2 = Scheme::parse_rules("1, 0; 2/3, 1/3; 1/3, 2/3", &b, Pad::Refuse).unwrap();
+    /// assert_eq!(t2.to_string(), "a0 = (1, 0); a1 = (2/3, 1/3); a2 = (1/3, 2/3)");
+    /// let err = Scheme::parse_rules("1, 0; 2/3, 1/3; 1/3, 2 v", &b, Pad::Refuse).unwrap_err();
+    /// assert_eq!(err.to_string(), "a2[1]: unknown name 'v' at column 4");
+    /// let err = Scheme::parse_rules("1, 0; ; 1/3, 2/3", &b, Pad::Refuse).unwrap_err();
+    /// assert_eq!(err.to_string(), "a1 is empty: a rule needs at least one coefficient");
+    /// let err = Scheme::parse_rules("1, 0; 1/2, 1/2; 1/3, 1/3, 1/3", &b, Pad::Refuse).unwrap_err();
+    /// assert!(err.to_string().starts_with("a0 has 2 entries and a2 has 3"));
+    /// ```
+    pub fn parse_rules(text: &str, params: &Bindings, pad: Pad) -> Result<Self, SchemeError> {
+        Scheme::parse_rule_texts(&split_rules(text), params, pad)
     }
 
     /// Parses both rules from comma-separated lists (`"3/4, 1/4"`).
@@ -203,36 +177,55 @@ impl Scheme {
         Scheme::parse(&split_list(a0), &split_list(a1), params, pad)
     }
 
+    /// The arity `m`: the number of rules (2 for eq. 1).
+    pub fn arity(&self) -> usize {
+        self.rules.len()
+    }
+    /// The rules `a_0 … a_{m−1}`.
+    pub fn rules(&self) -> &[Vec<BigRational>] {
+        &self.rules
+    }
     /// The rule `a0` of eq. (1).
     pub fn a0(&self) -> &[BigRational] {
-        &self.a0
+        &self.rules[0]
     }
     /// The rule `a1` of eq. (1).
     pub fn a1(&self) -> &[BigRational] {
-        &self.a1
+        &self.rules[1]
     }
-    /// The rule `a_e` for `e = 0, 1`.
+    /// The rule `a_e` for `e = 0 … m−1`.
     ///
     /// # Panics
     ///
-    /// If `e > 1`: a binary scheme has two rules.
+    /// If `e ≥ m` ([`arity`](Self::arity)).
     pub fn rule(&self, e: usize) -> &[BigRational] {
-        match e {
-            0 => &self.a0,
-            1 => &self.a1,
-            _ => panic!("Scheme::rule({e}): a binary scheme has the rules a0 and a1 only"),
+        match self.rules.get(e) {
+            Some(r) => r,
+            None => panic!(
+                "Scheme::rule({e}): a scheme of arity {} has the rules a0..a{}",
+                self.arity(),
+                self.arity() - 1
+            ),
         }
     }
     /// `t` of eq. (1): each rule has `t + 1` coefficients.
     pub fn t(&self) -> usize {
-        self.a0.len() - 1
+        self.rules[0].len() - 1
     }
-    /// The rules as exact strings, `[a0, a1]`.
+    /// The first two rules as exact strings, `[a0, a1]` (all of a binary scheme; for `m > 2`
+    /// see [`exact_rule_strings`](Self::exact_rule_strings)).
     pub fn exact_strings(&self) -> [Vec<String>; 2] {
         [
-            self.a0.iter().map(format_exact).collect(),
-            self.a1.iter().map(format_exact).collect(),
+            self.rules[0].iter().map(format_exact).collect(),
+            self.rules[1].iter().map(format_exact).collect(),
         ]
+    }
+    /// Every rule as exact strings, `[a0, a1, …, a_{m−1}]`.
+    pub fn exact_rule_strings(&self) -> Vec<Vec<String>> {
+        self.rules
+            .iter()
+            .map(|r| r.iter().map(format_exact).collect())
+            .collect()
     }
 
     /// A preset by its stable name (`subdepth schemes` lists them), with its default parameters.
@@ -301,23 +294,71 @@ impl Scheme {
     }
 }
 
+/// The entries of one rule parsed from their texts, errors naming the rule and the entry.
+fn parse_rule<S: AsRef<str>>(
+    rule: Rule,
+    texts: &[S],
+    params: &Bindings,
+) -> Result<Vec<BigRational>, SchemeError> {
+    texts
+        .iter()
+        .enumerate()
+        .map(|(index, t)| {
+            parse_expr(t.as_ref(), params).map_err(|source| SchemeError::Entry {
+                rule,
+                index,
+                source,
+            })
+        })
+        .collect()
+}
+
+/// Splits `"a0; a1; a2"` into the entry texts of each rule: `;` between rules, `,` between
+/// entries ([`split_list`]: commas inside parentheses do not split). A rule of blank text has
+/// no entries (so that [`Scheme::parse_rules`] reports it as empty, naming it).
+///
+/// ```
+/// use subdepth_core::scheme::split_rules;
+/// assert_eq!(split_rules("1, 0; 2/3, 1/3"), [vec!["1", " 0"], vec![" 2/3", " 1/3"]]);
+/// assert_eq!(split_rules("1; ;2"), [vec!["1"], vec![], vec!["2"]]);
+/// ```
+pub fn split_rules(text: &str) -> Vec<Vec<String>> {
+    text.split(';')
+        .map(|r| {
+            if r.trim().is_empty() {
+                Vec::new()
+            } else {
+                split_list(r)
+            }
+        })
+        .collect()
+}
+
 impl fmt::Display for Scheme {
-    /// The two rules of eq. (1), exactly: `a0 = (3/4, 1/4); a1 = (1/4, 3/4)`.
+    /// The rules of eq. (1), exactly: `a0 = (3/4, 1/4); a1 = (1/4, 3/4)` (and `; a2 = (…)` …
+    /// for arity `m > 2`).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let [a0, a1] = self.exact_strings();
-        write!(f, "a0 = ({}); a1 = ({})", a0.join(", "), a1.join(", "))
+        for (e, r) in self.exact_rule_strings().iter().enumerate() {
+            if e > 0 {
+                f.write_str("; ")?;
+            }
+            write!(f, "a{e} = ({})", r.join(", "))?;
+        }
+        Ok(())
     }
 }
 
-/// Serialises as `{"a0": ["3/4", "1/4"], "a1": ["1/4", "3/4"]}` (exact strings, the CLI's shape).
+/// Serialises as `{"a0": ["3/4", "1/4"], "a1": ["1/4", "3/4"]}` (exact strings, the CLI's
+/// shape), with `"a2"`, … for arity `m > 2`.
 #[cfg(feature = "serde")]
 impl serde::Serialize for Scheme {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeStruct;
-        let [a0, a1] = self.exact_strings();
-        let mut st = serializer.serialize_struct("Scheme", 2)?;
-        st.serialize_field("a0", &a0)?;
-        st.serialize_field("a1", &a1)?;
+        use serde::ser::SerializeMap;
+        let rules = self.exact_rule_strings();
+        let mut st = serializer.serialize_map(Some(rules.len()))?;
+        for (e, r) in rules.iter().enumerate() {
+            st.serialize_entry(&format!("a{e}"), r)?;
+        }
         st.end()
     }
 }

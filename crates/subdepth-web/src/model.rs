@@ -207,6 +207,7 @@ impl Settings {
                 a0: Some(self.a0.clone()),
                 a1: Some(self.a1.clone()),
                 pad: false,
+                ..Default::default()
             },
         }
     }

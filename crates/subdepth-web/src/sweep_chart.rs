@@ -132,6 +132,8 @@ pub fn figures(out: &SweepOutput, p: &str, current: Option<(String, f64)>) -> Ch
         params: out.header.fixed.clone(),
         a0: Vec::new(),
         a1: Vec::new(),
+        arity: 2,
+        rules: None,
     });
     let least = out.minimisers.first().map_or(String::new(), |&i| {
         let s = &out.samples[i];

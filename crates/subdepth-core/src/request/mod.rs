@@ -3,7 +3,10 @@
 //!
 //! A request names the CLI's options as fields, e.g.
 //! `{"scheme": "dlg4", "params": {"w": "3/40"}, "k0": 5, "mode": "paper"}` or
-//! `{"a0": ["3/4", "1/4"], "a1": ["1/4", "3/4"]}`.
+//! `{"a0": ["3/4", "1/4"], "a1": ["1/4", "3/4"]}`, or for any arity `m ≥ 2`
+//! `{"rules": [["1", "0"], ["2/3", "1/3"], ["1/3", "2/3"]]}` (optionally with `"arity": 3`,
+//! checked). Every report's `scheme` object carries `"arity"` (2 for a binary scheme) and, for
+//! `m > 2`, `"rules"`.
 //!
 //! - [`constants`]: [`ConstantsRequest`] → [`ConstantsReport`] (Lemmas 1 and 2, over
 //!   [`crate::constants::ConstantsJob`]), the JSON of `subdepth constants --json`;
@@ -76,6 +79,17 @@ pub struct SchemeSpec {
     pub a1: Option<Vec<String>>,
     /// Pad the shorter hand-typed rule with zeros instead of refusing it.
     pub pad: bool,
+    /// The `m` rules `a_0 … a_{m−1}` of a hand-typed scheme of any arity `m ≥ 2`, each a list
+    /// of expressions (`[["1", "0"], ["2/3", "1/3"], ["1/3", "2/3"]]`), instead of `scheme` or
+    /// `a0`/`a1`. The CLI's `--rules "a0; a1; a2"` text becomes this list through
+    /// [`crate::scheme::split_rules`]. Absent from the JSON when not given.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub rules: Option<Vec<Vec<String>>>,
+    /// The arity `m` the request expects: checked against the scheme it names (a preset's,
+    /// `a0`/`a1`'s 2 or the number of `rules`), [`RequestError::ArityMismatch`] otherwise.
+    /// Absent from the JSON when not given.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub arity: Option<usize>,
 }
 
 /// The scheme a result was computed for, as exact strings.
@@ -98,6 +112,38 @@ pub struct SchemeInfo {
     pub a0: Vec<String>,
     /// `a1`, exact strings.
     pub a1: Vec<String>,
+    /// The arity `m` (number of rules): 2 for a binary scheme. In every report's `scheme`
+    /// object (also binary); read as 2 when absent.
+    #[cfg_attr(feature = "serde", serde(default = "two"))]
+    pub arity: usize,
+    /// Every rule `a_0 … a_{m−1}`, exact strings, for arity `m > 2` only (absent from a binary
+    /// scheme's JSON, whose rules are `a0` and `a1`).
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip_serializing_if = "Option::is_none", default)
+    )]
+    pub rules: Option<Vec<Vec<String>>>,
+}
+
+#[cfg(feature = "serde")]
+fn two() -> usize {
+    2
+}
+
+impl SchemeInfo {
+    /// The info of `scheme` (exact strings, `arity`, `rules` for `m > 2`), with a preset name
+    /// and parameter values if any.
+    pub fn of(scheme: &Scheme, name: Option<String>, params: BTreeMap<String, String>) -> Self {
+        let [a0, a1] = scheme.exact_strings();
+        SchemeInfo {
+            name,
+            params,
+            a0,
+            a1,
+            arity: scheme.arity(),
+            rules: (scheme.arity() > 2).then(|| scheme.exact_rule_strings()),
+        }
+    }
 }
 
 /// Why a request was refused. The message says what and where; the variants wrap the typed
@@ -114,6 +160,20 @@ pub enum RequestError {
     /// One rule of a hand-typed scheme without the other.
     #[error("both rules are needed: a0 and a1 (a hand-typed scheme)")]
     MissingRule,
+    /// A preset and a list of rules.
+    #[error("give either a preset (scheme) or rules, not both")]
+    PresetAndRuleList,
+    /// A list of rules and `a0`/`a1` too.
+    #[error("give either rules (any arity) or a0 and a1 (binary), not both")]
+    RulesAndA0A1,
+    /// The `arity` asked for is not the scheme's.
+    #[error("arity {given} was asked for, but the scheme has {rules} rules (arity {rules})")]
+    ArityMismatch {
+        /// The `arity` field.
+        given: usize,
+        /// The number of rules of the scheme.
+        rules: usize,
+    },
     /// A preset problem (unknown name or parameter).
     #[error(transparent)]
     Preset(#[from] PresetError),
@@ -215,6 +275,12 @@ impl SchemeSpec {
     /// use subdepth_core::request::SchemeSpec;
     /// let spec = SchemeSpec { scheme: Some("chaikin".into()), ..Default::default() };
     /// assert_eq!(spec.resolve().unwrap().1.a0, ["3/4", "1/4"]);
+    /// // Any arity: m rules (here the ternary 2-point interpolating scheme).
+    /// let rules = subdepth_core::scheme::split_rules("1, 0; 2/3, 1/3; 1/3, 2/3");
+    /// let spec = SchemeSpec { rules: Some(rules), arity: Some(3), ..Default::default() };
+    /// let (scheme, info) = spec.resolve().unwrap();
+    /// assert_eq!((scheme.arity(), info.arity), (3, 3));
+    /// assert_eq!(info.rules.unwrap()[2], ["1/3", "2/3"]);
     /// ```
     pub fn resolve(&self) -> Result<(Scheme, SchemeInfo), RequestError> {
         let texts: Vec<(String, String)> = self
@@ -222,44 +288,63 @@ impl SchemeSpec {
             .iter()
             .map(|(k, v)| (k.clone(), v.text()))
             .collect();
-        let (scheme, name, bindings) = match (&self.scheme, &self.a0, &self.a1) {
-            (Some(name), None, None) => {
+        let hand_bindings = || -> Result<crate::expr::Bindings, RequestError> {
+            let mut b = crate::expr::Bindings::new();
+            for (k, v) in &texts {
+                let value =
+                    crate::expr::parse_value(v).map_err(|source| PresetError::BadValue {
+                        param: k.clone(),
+                        source,
+                    })?;
+                b.insert(k.clone(), value);
+            }
+            Ok(b)
+        };
+        let (scheme, name, bindings) = match (&self.scheme, &self.a0, &self.a1, &self.rules) {
+            (Some(_), _, _, Some(_)) => return Err(RequestError::PresetAndRuleList),
+            (None, Some(_), _, Some(_)) | (None, _, Some(_), Some(_)) => {
+                return Err(RequestError::RulesAndA0A1);
+            }
+            (None, None, None, Some(rules)) => {
+                let b = hand_bindings()?;
+                (
+                    Scheme::parse_rule_texts(rules, &b, self.pad_rule())?,
+                    None,
+                    b,
+                )
+            }
+            (Some(name), None, None, None) => {
                 let p = preset(name)?;
                 let b = p.bindings(&texts)?;
                 (p.scheme(&texts)?, Some(p.name.to_string()), b)
             }
-            (None, Some(a0), Some(a1)) => {
-                let mut b = crate::expr::Bindings::new();
-                for (k, v) in &texts {
-                    let value =
-                        crate::expr::parse_value(v).map_err(|source| PresetError::BadValue {
-                            param: k.clone(),
-                            source,
-                        })?;
-                    b.insert(k.clone(), value);
-                }
+            (None, Some(a0), Some(a1), None) => {
+                let b = hand_bindings()?;
                 (Scheme::parse(a0, a1, &b, self.pad_rule())?, None, b)
             }
-            (Some(_), _, _) => {
+            (Some(_), _, _, None) => {
                 return Err(RequestError::PresetAndRules);
             }
-            (None, None, None) => {
+            (None, None, None, None) => {
                 return Err(RequestError::NoScheme);
             }
-            (None, _, _) => {
+            (None, _, _, None) => {
                 return Err(RequestError::MissingRule);
             }
         };
-        let [a0, a1] = scheme.exact_strings();
-        let info = SchemeInfo {
-            name,
-            params: bindings
-                .iter()
-                .map(|(k, v)| (k.clone(), format_exact(v)))
-                .collect(),
-            a0,
-            a1,
-        };
+        if let Some(given) = self.arity
+            && given != scheme.arity()
+        {
+            return Err(RequestError::ArityMismatch {
+                given,
+                rules: scheme.arity(),
+            });
+        }
+        let params = bindings
+            .iter()
+            .map(|(k, v)| (k.clone(), format_exact(v)))
+            .collect();
+        let info = SchemeInfo::of(&scheme, name, params);
         Ok((scheme, info))
     }
 }

@@ -238,6 +238,7 @@ impl SweepHeader {
             a0: self.a0.clone(),
             a1: self.a1.clone(),
             pad: self.pad,
+            ..Default::default()
         })
     }
 
