@@ -1,6 +1,30 @@
 //! The scheme-only factors of the error bounds: γ of Theorem 1, η, τ, ξ of Theorem 4 and the
 //! prefactors `γβ` (curves) and `ψ` (surfaces) that multiply the convolution constants.
 //!
+//! # Theorem 1 for arity `m` (sound, both modes use it)
+//!
+//! Let `f^{k+1}_{m i + e} = Σ_{j=0}^{t} a_e[j] f^k_{i+j}` and let `F^k` be the piecewise-linear
+//! curve through `f^k_i` at the parameter `i / m^k`; the fine vertex `m i + e` then sits at the
+//! coarse parameter `i + e/m`, and every coarse vertex `i` is the fine vertex `m i`.
+//!
+//! *Claim.* `‖F^{k+1} − F^k‖∞ ≤ γ_m ‖Δf^k‖∞` with
+//! `ã_e[l] = Σ_{j=l+1}^{t} a_e[j] − (e/m)·[l = 0]` for `l = 0 … max(t, 1) − 1` and
+//! `γ_m = max_e Σ_l |ã_e[l]|` ([`a_tilde_rules`], [`gamma`]).
+//!
+//! *Proof.* On each coarse segment `[i, i + 1]` (a union of `m` fine segments) `F^k` is linear,
+//! so `F^{k+1} − F^k` is linear on every fine segment and its sup over the common domain is
+//! attained at a fine vertex `m i + e`. There `F^k(i + e/m) = f_i + (e/m) Δf_i`, and because
+//! `Σ_j a_e[j] = 1` (eq. 2), `Σ_j a_e[j] f_{i+j} − f_i = Σ_j a_e[j] Σ_{l<j} Δf_{i+l}
+//! = Σ_l (Σ_{j>l} a_e[j]) Δf_{i+l}`, so
+//! `f^{k+1}_{m i + e} − F^k(i + e/m) = Σ_l ã_e[l] Δf^k_{i+l}`, whose size is at most
+//! `Σ_l |ã_e[l]| · ‖Δf^k‖∞`. ∎ For `m = 2` this is exactly the binary `ã` below (the `−1/2` of
+//! the odd rule is `−e/m` at `e = 1`).
+//!
+//! With `‖Δf^k‖∞ ≤ ‖S_b^k‖∞ β` (`S_b` the m-ary difference operator, whose k-fold ∞-norm is the
+//! sound `D_k = max_r Σ_n |C^{[k]}_{r + m^k n}|` of [`crate::constants`]) the sound depth of
+//! [`crate::depth`] carries over verbatim: `‖F^∞ − F^n‖∞ ≤ γ_m β Σ_{j≥n} ‖S_b^j‖∞`, the
+//! geometric tail with `D_{k0}`, and each step of the depth is one m-ary refinement.
+//!
 //! # How Theorem 4 is read
 //!
 //! The seed text of Theorem 4 was extracted from a PDF and repeats the η lines several times.
@@ -54,9 +78,42 @@ fn abs_sum<'a>(xs: impl IntoIterator<Item = &'a BigRational>) -> BigRational {
     xs.into_iter().map(|x| x.abs()).sum()
 }
 
+/// Theorem 1 for arity `m` (module docs): the coefficients
+/// `ã_e[l] = Σ_{j=l+1}^{t} a_e[j] − (e/m)·[l = 0]` for `e = 0 … m−1`, `l = 0 … max(t, 1) − 1`,
+/// so that `f^{k+1}_{m i + e} − F^k(i + e/m) = Σ_l ã_e[l] Δf^k_{i+l}`.
+///
+/// For `m = 2` these are [`a_tilde`]'s rows.
+///
+/// ```
+/// use subdepth_core::{Scheme, bounds::a_tilde_rules};
+/// let t2 = Scheme::parse_rules("1, 0; 2/3, 1/3; 1/3, 2/3", &Default::default(),
+///                              Default::default()).unwrap();
+/// let rows: Vec<String> = a_tilde_rules(&t2).iter().map(|r| r[0].to_string()).collect();
+/// assert_eq!(rows, ["0", "0", "0"]); // piecewise-linear interpolation: F^{k+1} = F^k
+/// ```
+pub fn a_tilde_rules(s: &Scheme) -> Vec<Vec<BigRational>> {
+    let t = s.t();
+    let m = s.arity();
+    (0..m)
+        .map(|e| {
+            let a = s.rule(e);
+            // `l < max(t, 1)`, not `l < t` as printed: see [`a_tilde`].
+            (0..t.max(1))
+                .map(|l| {
+                    let mut v: BigRational = a[l + 1..].iter().sum();
+                    if l == 0 {
+                        v -= BigRational::new(e.into(), m.into());
+                    }
+                    v
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// Theorem 1: the coefficients `ã_{0,j} = Σ_{i=j+1}^{t} a_{0,i}`,
 /// `ã_{1,0} = Σ_{i=1}^{t} a_{1,i} − 1/2`, `ã_{1,j} = Σ_{i=j+1}^{t} a_{1,i}` for
-/// `j = 0..max(t, 1)−1`.
+/// `j = 0..max(t, 1)−1` (for arity `m > 2`: the rows `e = 0, 1` of [`a_tilde_rules`]).
 ///
 /// They express rule (1) against the polygon itself:
 /// `f^{k+1}_{2i} − f^k_i = Σ_j ã_{0,j} Δf^k_{i+j}` and
@@ -76,30 +133,27 @@ fn abs_sum<'a>(xs: impl IntoIterator<Item = &'a BigRational>) -> BigRational {
 /// assert_eq!(t1[0].to_string(), "1/4");  // a_{1,1} − 1/2
 /// ```
 pub fn a_tilde(s: &Scheme) -> [Vec<BigRational>; 2] {
-    let t = s.t();
-    let mut out: [Vec<BigRational>; 2] = [Vec::new(), Vec::new()];
-    for (e, o) in out.iter_mut().enumerate() {
-        let a = s.rule(e);
-        // `j < max(t, 1)`, not `j < t` as printed: see above.
-        for j in 0..t.max(1) {
-            let mut v: BigRational = a[j + 1..].iter().sum();
-            if e == 1 && j == 0 {
-                v -= half();
-            }
-            o.push(v);
-        }
-    }
-    out
+    let mut rows = a_tilde_rules(s).into_iter();
+    let r0 = rows.next().expect("two rules");
+    let r1 = rows.next().expect("two rules");
+    [r0, r1]
 }
 
-/// Theorem 1: `g_e = Σ_j |ã_{e,j}|` for `e = 0, 1` (over the `j` of [`a_tilde`]).
+/// Theorem 1 for arity `m`: `g_e = Σ_l |ã_e[l]|` for `e = 0 … m−1` ([`a_tilde_rules`]).
+pub fn a_tilde_sum_vec(s: &Scheme) -> Vec<BigRational> {
+    a_tilde_rules(s).iter().map(abs_sum).collect()
+}
+
+/// Theorem 1: `g_e = Σ_j |ã_{e,j}|` for `e = 0, 1` (over the `j` of [`a_tilde`]; for arity
+/// `m > 2` the first two of [`a_tilde_sum_vec`]).
 pub fn a_tilde_sums(s: &Scheme) -> [BigRational; 2] {
     let [t0, t1] = a_tilde(s);
     [abs_sum(&t0), abs_sum(&t1)]
 }
 
-/// Theorem 1: `γ = max(Σ_j |ã_{0,j}|, Σ_j |ã_{1,j}|)`, so that
-/// `‖F^{k+1} − F^k‖∞ ≤ γ ‖Δf^k‖∞` for the piecewise-linear `F^k` through `f^k_i` at `i/2^k`.
+/// Theorem 1 (for arity `m`, its analogue in the module docs): `γ = max_e Σ_l |ã_e[l]|`, so
+/// that `‖F^{k+1} − F^k‖∞ ≤ γ ‖Δf^k‖∞` for the piecewise-linear `F^k` through `f^k_i` at
+/// `i/m^k` (`m = 2`: `γ = max(Σ_j |ã_{0,j}|, Σ_j |ã_{1,j}|)`).
 ///
 /// The one γ of the crate: both modes, the depth tables, the measurements and the verification
 /// use it. It keeps the odd row's `j = 0` term when `t = 0` (see [`a_tilde`]: the printed sum
@@ -118,16 +172,24 @@ pub fn a_tilde_sums(s: &Scheme) -> [BigRational; 2] {
 /// assert_eq!(gamma(&s).to_string(), "1/2");
 /// ```
 pub fn gamma(s: &Scheme) -> BigRational {
-    let [g0, g1] = a_tilde_sums(s);
-    g0.max(g1)
+    a_tilde_sum_vec(s)
+        .into_iter()
+        .max()
+        .expect("at least two rules")
 }
 
-/// `A_e = Σ_m |a_{e,m}|` for `e = 0, 1`: the ∞-norms of the two rules of eq. (1).
+/// `A_e = Σ_j |a_e[j]|` for `e = 0 … m−1`: the ∞-norms of the rules.
+pub fn rule_abs_sum_vec(s: &Scheme) -> Vec<BigRational> {
+    s.rules().iter().map(abs_sum).collect()
+}
+
+/// `A_e = Σ_m |a_{e,m}|` for `e = 0, 1`: the ∞-norms of the two rules of eq. (1) (the first two
+/// of [`rule_abs_sum_vec`] for arity `m > 2`).
 pub fn rule_abs_sums(s: &Scheme) -> [BigRational; 2] {
     [abs_sum(s.a0()), abs_sum(s.a1())]
 }
 
-/// `max_e Σ_m |a_{e,m}|`: the norm `‖S_a‖∞` of rule (1) itself.
+/// `max_e Σ_j |a_e[j]|`: the norm `‖S_a‖∞` of the scheme itself (every rule, any arity).
 ///
 /// ```
 /// use subdepth_core::{presets::preset, bounds::rule_norm};
@@ -135,11 +197,18 @@ pub fn rule_abs_sums(s: &Scheme) -> [BigRational; 2] {
 /// assert_eq!(rule_norm(&s).to_string(), "1"); // (3/4, 1/4) and (1/4, 3/4)
 /// ```
 pub fn rule_norm(s: &Scheme) -> BigRational {
-    let [a0, a1] = rule_abs_sums(s);
-    a0.max(a1)
+    rule_abs_sum_vec(s)
+        .into_iter()
+        .max()
+        .expect("at least two rules")
 }
 
 /// Theorem 4's η1..η4, τ1..τ4, ξ1..ξ4 and their maxima η, τ, ξ (read as in the module docs).
+///
+/// Binary only: its constants `1/2`, `1/4` are those of eq. (1). For arity `m > 2` the ternary
+/// paper's surface theorem is not readable (`docs/ternary-findings.md`), so the depth refuses
+/// paper-mode surfaces of arity `m > 2` ([`crate::depth::DepthError::PaperArity`]) instead of
+/// using these.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SurfaceCoefficients {
     /// η1..η4.
@@ -217,9 +286,11 @@ impl SurfaceCoefficients {
     }
 }
 
-/// Sound surface factor (module docs): a `c` with `‖F^{k+1} − F^k‖∞ ≤ c · P_k` whenever
-/// `‖Δ1 f^k‖∞ ≤ P_k β1` and `‖Δ2 f^k‖∞ ≤ P_k β2`:
-/// `c = max_{e1,e2} min(g_{e1} A_{e2} β1 + g_{e2} β2, g_{e1} β1 + A_{e1} g_{e2} β2)`.
+/// Sound surface factor (module docs; for arity `m` the same argument with `L_e f =
+/// f_i + (e/m) Δf_i`, still a convex combination of norm 1, and `e1, e2 = 0 … m−1`): a `c`
+/// with `‖F^{k+1} − F^k‖∞ ≤ c · P_k` whenever `‖Δ1 f^k‖∞ ≤ P_k β1` and `‖Δ2 f^k‖∞ ≤ P_k β2`:
+/// `c = max_{e1,e2} min(g_{e1} A_{e2} β1 + g_{e2} β2, g_{e1} β1 + A_{e1} g_{e2} β2)`
+/// (`g_e` of [`a_tilde_sum_vec`], `A_e` of [`rule_abs_sum_vec`]).
 ///
 /// ```
 /// use subdepth_core::{presets::preset, bounds::sound_surface_factor};
@@ -230,11 +301,11 @@ impl SurfaceCoefficients {
 /// assert_eq!(sound_surface_factor(&s, &one, &one).to_string(), "1/2");
 /// ```
 pub fn sound_surface_factor(s: &Scheme, beta1: &BigRational, beta2: &BigRational) -> BigRational {
-    let g = a_tilde_sums(s);
-    let a = rule_abs_sums(s);
+    let g = a_tilde_sum_vec(s);
+    let a = rule_abs_sum_vec(s);
     let mut best = BigRational::zero();
-    for e1 in 0..2 {
-        for e2 in 0..2 {
+    for e1 in 0..s.arity() {
+        for e2 in 0..s.arity() {
             let split1 = &g[e1] * &a[e2] * beta1 + &g[e2] * beta2;
             let split2 = &g[e1] * beta1 + &a[e1] * &g[e2] * beta2;
             let c = split1.min(split2);

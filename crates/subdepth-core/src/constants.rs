@@ -9,6 +9,8 @@
 
 use std::fmt;
 
+use num_rational::BigRational;
+
 use crate::convolution::{Backend, LevelNorms, NormsError, NormsJob};
 use crate::difference::{eq4_mask, eq7_d_mask, eq7_f_mask};
 use crate::exact::Exact;
@@ -18,8 +20,32 @@ use crate::scheme::Scheme;
 mod parts;
 pub use parts::PartInfo;
 
-/// The largest k0 accepted: the walk visits `2^{k0+1}` residue classes.
+/// The largest k0 accepted for a binary scheme: the walk visits `2^{k0+1}` residue classes.
+/// For arity `m` see [`max_k0`].
 pub const MAX_K0: usize = 22;
+
+/// The most residue classes the deepest level of the walk may have, `2^22` (binary:
+/// `2^{MAX_K0}`); it caps k0 for every arity ([`max_k0`]).
+pub const MAX_CLASSES: u64 = 1 << 22;
+
+/// The largest k0 accepted for arity `m`: the largest `k` with `m^k ≤ 2^22` ([`MAX_CLASSES`]:
+/// level `k` of the walk has `m^k` residue classes mod `m^k`, eq. 15 for arity `m`), at least 1.
+/// m = 2: 22, 3: 13, 4: 11, 5: 9, 6: 8, 7: 7, 8: 7.
+///
+/// ```
+/// use subdepth_core::constants::max_k0;
+/// assert_eq!([2, 3, 4, 5, 6, 7, 8].map(max_k0), [22, 13, 11, 9, 8, 7, 7]);
+/// ```
+pub fn max_k0(arity: usize) -> usize {
+    let m = arity.max(2) as u64;
+    let mut k = 0;
+    let mut classes = 1u64;
+    while classes.saturating_mul(m) <= MAX_CLASSES {
+        classes *= m;
+        k += 1;
+    }
+    k.max(1)
+}
 
 /// Which reading of the paper produced a number.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -57,18 +83,50 @@ pub enum ConstantsError {
         "k0 must be between 1 and {MAX_K0} (got {0}); the walk visits 2^(k0+1) residue classes"
     )]
     BadK0(usize),
+    /// `k0 = 0`, or above [`max_k0`] for a scheme of arity `m > 2`.
+    #[error(
+        "k0 must be between 1 and {max} for arity {arity} (got {k0}); the walk visits {arity}^k0 residue classes, at most 2^22"
+    )]
+    BadK0Arity {
+        /// The k0 asked for.
+        k0: usize,
+        /// The scheme's arity `m`.
+        arity: usize,
+        /// [`max_k0`]`(m)`.
+        max: usize,
+    },
     /// A part that does not exist ([`ConstantsJob::part`]), or parts that do not fit together
     /// ([`Constants::merge`]): [`NormsError::BadPart`], [`NormsError::PartsMismatch`].
     #[error(transparent)]
     Part(#[from] NormsError),
 }
 
-/// Checks `1 ≤ k ≤ MAX_K0`.
+/// Checks `1 ≤ k ≤ MAX_K0` (a binary scheme; [`check_k0_for`] for any arity).
 pub fn check_k0(k: usize) -> Result<(), ConstantsError> {
     if (1..=MAX_K0).contains(&k) {
         Ok(())
     } else {
         Err(ConstantsError::BadK0(k))
+    }
+}
+
+/// Checks `1 ≤ k ≤ max_k0(arity)`; for `arity = 2` exactly [`check_k0`] (same error).
+///
+/// ```
+/// use subdepth_core::constants::check_k0_for;
+/// assert!(check_k0_for(13, 3).is_ok());
+/// assert_eq!(check_k0_for(14, 3).unwrap_err().to_string(),
+///     "k0 must be between 1 and 13 for arity 3 (got 14); the walk visits 3^k0 residue classes, at most 2^22");
+/// ```
+pub fn check_k0_for(k: usize, arity: usize) -> Result<(), ConstantsError> {
+    if arity == 2 {
+        return check_k0(k);
+    }
+    let max = max_k0(arity);
+    if (1..=max).contains(&k) {
+        Ok(())
+    } else {
+        Err(ConstantsError::BadK0Arity { k0: k, arity, max })
     }
 }
 
@@ -81,7 +139,7 @@ pub struct CurveConstant {
     /// `D_{k0}`.
     #[cfg_attr(feature = "serde", serde(rename = "D"))]
     pub d: Exact,
-    /// A residue class `r mod 2^{k0}` of the mask that attains it.
+    /// A residue class `r mod m^{k0}` of the mask that attains it (`m = 2`: `mod 2^{k0}`).
     pub residue: u64,
 }
 
@@ -125,6 +183,13 @@ pub enum Which {
 pub struct Constants {
     /// The mode that produced every number here.
     pub mode: Mode,
+    /// The arity `m` of the scheme (residues are mod `m^{k0}`). Absent from the JSON for a
+    /// binary scheme (read as 2), present for `m > 2`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "two", skip_serializing_if = "is_two")
+    )]
+    pub arity: usize,
     /// Curve constants, `k0 = 1..=K` (empty if not asked for).
     pub curve: Vec<CurveConstant>,
     /// Surface constants, `k0 = 1..=K` (empty if not asked for).
@@ -150,12 +215,23 @@ impl Constants {
     }
 }
 
+#[cfg(feature = "serde")]
+fn two() -> usize {
+    2
+}
+
+#[cfg(feature = "serde")]
+fn is_two(m: &usize) -> bool {
+    *m == 2
+}
+
 fn one() -> num_rational::BigRational {
     num_rational::BigRational::from_integer(1.into())
 }
 
 /// The mask whose eq. (15) gives the curve constant of `mode`: eq. (4) in paper mode, eq. (7)'s
-/// `d` in sound mode.
+/// `d` in sound mode (for arity `m`, the as-written and the reversed interleaving of the m-ary
+/// eq. 3, [`crate::difference`]).
 pub fn curve_mask(s: &Scheme, mode: Mode) -> Vec<num_rational::BigRational> {
     match mode {
         Mode::Paper => eq4_mask(s),
@@ -178,6 +254,7 @@ pub fn curve_mask(s: &Scheme, mode: Mode) -> Vec<num_rational::BigRational> {
 /// ```
 pub struct ConstantsJob {
     mode: Mode,
+    arity: usize,
     which: Which,
     job: NormsJob,
     /// Index of the curve mask among the walked masks.
@@ -217,9 +294,21 @@ impl Job for ConstantsJob {
 }
 
 impl ConstantsJob {
-    /// Prepares the walk for `k0 = 1..=k_max`.
+    /// Prepares the walk for `k0 = 1..=k_max` (at most [`max_k0`] of the scheme's arity `m`):
+    /// the masks of eqs. (4), (7) for arity `m`, walked over residues mod `m^k`
+    /// (`D_k = max_r Σ_n |C^{[k]}_{r + m^k n}|`, `C^{[k]}(z) = d(z) d(z^m) … d(z^{m^{k−1}})`).
+    ///
+    /// ```
+    /// use subdepth_core::constants::{ConstantsJob, Which};
+    /// use subdepth_core::{Job, Mode, Scheme};
+    /// let t2 = Scheme::parse_rules("1, 0; 2/3, 1/3; 1/3, 2/3", &Default::default(),
+    ///                              Default::default()).unwrap();
+    /// let err = ConstantsJob::new(&t2, Mode::Sound, 14, Which::Curve).unwrap_err();
+    /// assert!(err.to_string().starts_with("k0 must be between 1 and 13 for arity 3"));
+    /// ```
     pub fn new(s: &Scheme, mode: Mode, k_max: usize, which: Which) -> Result<Self, ConstantsError> {
-        check_k0(k_max)?;
+        let arity = s.arity();
+        check_k0_for(k_max, arity)?;
         let (masks, curve_index) = match (which, mode) {
             (Which::Curve, _) => (vec![curve_mask(s, mode)], 0),
             (_, Mode::Sound) => (vec![eq7_f_mask(s), eq7_d_mask(s)], 1),
@@ -227,8 +316,9 @@ impl ConstantsJob {
         };
         Ok(ConstantsJob {
             mode,
+            arity,
             which,
-            job: NormsJob::new(&masks, k_max),
+            job: walk(&masks, k_max, arity)?,
             curve_index,
             part: None,
         })
@@ -296,11 +386,27 @@ impl ConstantsJob {
         };
         Constants {
             mode: self.mode,
+            arity: self.arity,
             curve,
             surface,
             part: self.part,
         }
     }
+}
+
+/// The residue-class walk of `masks` for arity `m` ([`NormsJob`]).
+fn walk(
+    masks: &[Vec<BigRational>],
+    k_max: usize,
+    arity: usize,
+) -> Result<NormsJob, ConstantsError> {
+    // Until the m-ary walk (ARITY-WALK-API, branch mwalk) is merged: binary only.
+    if arity != 2 {
+        return Err(ConstantsError::Part(NormsError::PartsMismatch(format!(
+            "arity {arity}: the m-ary walk is not merged yet"
+        ))));
+    }
+    Ok(NormsJob::try_new(masks, k_max)?)
 }
 
 /// Curve constants `D_1..D_K` (eq. 15) in `mode`.

@@ -77,6 +77,7 @@ pub fn depth_from(request: &DepthRequest, constants: Constants) -> Result<DepthR
 pub fn constants_of(report: &ConstantsReport) -> Constants {
     Constants {
         mode: report.mode,
+        arity: report.scheme.arity,
         curve: report.curve.clone(),
         surface: report.surface.clone(),
         part: None,

@@ -25,6 +25,12 @@ pub struct PartInfo {
     pub k_max: usize,
     /// What the walk computes.
     pub which: Which,
+    /// The arity `m` of the scheme (absent from the JSON for a binary scheme, read as 2).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "super::two", skip_serializing_if = "super::is_two")
+    )]
+    pub arity: usize,
 }
 
 impl ConstantsJob {
@@ -54,6 +60,7 @@ impl ConstantsJob {
             count,
             k_max: self.job.k_max(),
             which: self.which,
+            arity: self.arity,
         });
         Ok(self)
     }
@@ -86,22 +93,26 @@ impl Constants {
                 return bad("a result that is not a part (no `part`)".into());
             };
             if p.mode != mode
+                || i.arity != info.arity
+                || p.arity != first.arity
                 || i.count != info.count
                 || i.k_max != info.k_max
                 || i.which != info.which
             {
                 return bad(format!(
-                    "part {} is {} K = {} {:?} of {}, part {} is {} K = {} {:?} of {}",
+                    "part {} is {} K = {} {:?} of {} (arity {}), part {} is {} K = {} {:?} of {} (arity {})",
                     info.index,
                     mode,
                     info.k_max,
                     info.which,
                     info.count,
+                    info.arity,
                     i.index,
                     p.mode,
                     i.k_max,
                     i.which,
-                    i.count
+                    i.count,
+                    i.arity
                 ));
             }
             if i.index >= info.count || std::mem::replace(&mut seen[i.index], true) {
@@ -144,6 +155,7 @@ impl Constants {
         }
         Ok(Constants {
             mode,
+            arity: info.arity,
             curve,
             surface,
             part: None,

@@ -45,6 +45,11 @@
 //! - Here `k` and `steps` are both refinement steps. A row none of whose `D_1..D_{k0}` is below
 //!   1 has no depth (`None`), never a made-up number.
 //!
+//! **Arity `m`.** Everything above holds for a scheme of arity `m ≥ 2` with `F^k` through
+//! `f^k_i` at `i/m^k`, γ of Theorem 1's m-ary analogue ([`crate::bounds`], with its proof) and
+//! `D_i = ‖S^i‖∞` of the m-ary difference operator: a step is one m-ary refinement. Paper
+//! mode for `m > 2` is refused ([`DepthError::PaperArity`]).
+//!
 //! Surfaces use the same machinery with `D_i = F_i G_i = ‖(S_b ⊗ S_a)^i‖∞` and the prefactor of
 //! [`crate::bounds::sound_surface_factor`].
 
@@ -118,6 +123,27 @@ pub enum DepthError {
         k0: usize,
         /// How many norms there are.
         have: usize,
+    },
+    /// A paper-mode depth for a scheme of arity `m > 2`: the ternary paper's Theorem 1 (its γ)
+    /// and its surface theorems are not readable (`docs/ternary-findings.md`), so no paper-mode
+    /// number is made up; sound mode gives a valid depth for every arity. (Its printed Tables
+    /// 2-3 are reproduced by [`crate::reproduce`] with one fitted constant `X = γβ` per table.)
+    #[error(
+        "paper-mode depth is not available for arity {arity} ({geometry}): the ternary paper's γ (Theorem 1) and surface theorems are not readable; use sound mode (a valid bound for every arity)"
+    )]
+    PaperArity {
+        /// The scheme's arity `m`.
+        arity: usize,
+        /// Curve or surface.
+        geometry: Geometry,
+    },
+    /// Constants of a scheme of another arity than the one given ([`depth_table_from`]).
+    #[error("the constants are of arity {constants}, the scheme has arity {scheme}")]
+    ArityMismatch {
+        /// [`Constants::arity`](crate::Constants::arity).
+        constants: usize,
+        /// The scheme's arity.
+        scheme: usize,
     },
     /// A bad k0 for the constants walk ([`depth_table`]).
     #[error(transparent)]

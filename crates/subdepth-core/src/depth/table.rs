@@ -6,7 +6,7 @@ use num_traits::{One, Signed};
 
 use super::{DepthError, Rounding, SoundTail, paper_depth};
 use crate::bounds::{SurfaceCoefficients, gamma, sound_surface_factor};
-use crate::constants::{Constants, ConstantsJob, Mode, Which, check_k0};
+use crate::constants::{Constants, ConstantsJob, Mode, Which, check_k0_for};
 use crate::exact::Exact;
 use crate::expr::format_exact;
 use crate::job::Job;
@@ -224,7 +224,8 @@ pub fn depth_table(
     mode: Mode,
     settings: &DepthSettings,
 ) -> Result<DepthTable, DepthError> {
-    check_k0(settings.k0)?;
+    check_k0_for(settings.k0, scheme.arity())?;
+    check_paper_arity(scheme, mode, settings.betas.geometry())?;
     let which = match settings.betas.geometry() {
         Geometry::Curve => Which::Curve,
         Geometry::Surface => Which::Surface,
@@ -243,6 +244,12 @@ pub fn depth_table_from(
     settings: &DepthSettings,
 ) -> Result<DepthTable, DepthError> {
     let mode = constants.mode;
+    if constants.arity != scheme.arity() {
+        return Err(DepthError::ArityMismatch {
+            constants: constants.arity,
+            scheme: scheme.arity(),
+        });
+    }
     let k_max = settings.k0;
     let row_constants = row_constants(constants, settings.betas.geometry());
     if k_max == 0 || row_constants.len() < k_max {
@@ -252,6 +259,7 @@ pub fn depth_table_from(
         });
     }
     let row_constants = &row_constants[..k_max];
+    check_paper_arity(scheme, mode, settings.betas.geometry())?;
     check_settings(settings)?;
     let g = gamma(scheme);
     let prefactor = prefactor(scheme, mode, &g, &settings.betas);
@@ -268,6 +276,17 @@ pub fn depth_table_from(
         eps: settings.eps.clone(),
         rows,
     })
+}
+
+/// [`DepthError::PaperArity`] for paper mode and arity `m > 2`.
+fn check_paper_arity(scheme: &Scheme, mode: Mode, geometry: Geometry) -> Result<(), DepthError> {
+    if mode == Mode::Paper && scheme.arity() > 2 {
+        return Err(DepthError::PaperArity {
+            arity: scheme.arity(),
+            geometry,
+        });
+    }
+    Ok(())
 }
 
 /// The constant of each row: `D_{k0}` (curves) or the mode's `FG` (surfaces).

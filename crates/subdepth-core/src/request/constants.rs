@@ -6,7 +6,6 @@ use crate::constants::{
 };
 use crate::job::Job;
 use crate::rate::{RateBracket, RateOptions, rate_bracket};
-use crate::scheme::Scheme;
 
 use super::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec};
 
@@ -106,7 +105,8 @@ impl ConstantsReport {
     /// Adds the rate bracket of the curve constants ([`crate::rate::rate_bracket`] with
     /// [`RateOptions::default`]): `ρ` of the mode's difference mask (eq. 4 in paper mode, eq. 7 in
     /// sound mode), below by periodic products of its class maps, above by
-    /// `min_{k ≤ K} D_k^{1/k}`. Leaves it `null` without curve constants.
+    /// `min_{k ≤ K} D_k^{1/k}`. Leaves it `null` without curve constants, and for a scheme of
+    /// arity `m > 2` (the bracket's class maps are binary).
     ///
     /// ```
     /// use subdepth_core::request::{ConstantsRequest, SchemeSpec};
@@ -123,12 +123,8 @@ impl ConstantsReport {
         if self.curve.is_empty() {
             return self;
         }
-        let Ok(s) = Scheme::parse(
-            &self.scheme.a0,
-            &self.scheme.a1,
-            &crate::expr::Bindings::new(),
-            crate::scheme::Pad::Refuse,
-        ) else {
+        // The bracket's class maps are binary (`crate::rate`): none for arity m > 2.
+        let Some(s) = self.scheme.scheme().filter(|s| s.arity() == 2) else {
             return self;
         };
         let norms: Vec<_> = self.curve.iter().map(|c| c.d.0.clone()).collect();

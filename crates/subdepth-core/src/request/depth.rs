@@ -72,7 +72,7 @@ pub use report::{CellCheck, DepthCell, DepthReport, KCounts, ReportRow, Verdict}
 use num_rational::BigRational;
 
 use crate::beta::Norm;
-use crate::constants::{Constants, ConstantsJob, Mode, Which, check_k0};
+use crate::constants::{Constants, ConstantsJob, Mode, Which, check_k0_for};
 use crate::depth::{
     Betas, DepthError, DepthSettings, Geometry, Rounding, TableCell, depth_table_from,
 };
@@ -201,7 +201,19 @@ impl DepthRequest {
         let (scheme, info) = self.scheme.resolve()?;
         let mode = self.mode.unwrap_or_default();
         let k0 = self.k0.unwrap_or(DEFAULT_K0);
-        check_k0(k0)?;
+        check_k0_for(k0, scheme.arity())?;
+        let geometry = if self.surface {
+            Geometry::Surface
+        } else {
+            Geometry::Curve
+        };
+        if mode == Mode::Paper && scheme.arity() > 2 {
+            return Err(crate::depth::DepthError::PaperArity {
+                arity: scheme.arity(),
+                geometry,
+            }
+            .into());
+        }
         if self.eps.is_empty() {
             return Err(RequestError::NoEps);
         }
@@ -226,11 +238,7 @@ impl DepthRequest {
             closed: self.closed,
             mode,
             k0,
-            geometry: if self.surface {
-                Geometry::Surface
-            } else {
-                Geometry::Curve
-            },
+            geometry,
             eps,
             betas,
             rounding: self.rounding.unwrap_or_default(),

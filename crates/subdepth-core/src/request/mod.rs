@@ -144,6 +144,18 @@ impl SchemeInfo {
             rules: (scheme.arity() > 2).then(|| scheme.exact_rule_strings()),
         }
     }
+
+    /// The scheme back from its exact strings (`rules` when present, else `a0`, `a1`), or
+    /// `None` if they are not a valid scheme (they always are for an info made by
+    /// [`SchemeInfo::of`]).
+    pub fn scheme(&self) -> Option<Scheme> {
+        let b = crate::expr::Bindings::new();
+        let pad = crate::scheme::Pad::Refuse;
+        match &self.rules {
+            Some(rules) => Scheme::parse_rule_texts(rules, &b, pad).ok(),
+            None => Scheme::parse(&self.a0, &self.a1, &b, pad).ok(),
+        }
+    }
 }
 
 /// Why a request was refused. The message says what and where; the variants wrap the typed
