@@ -130,23 +130,29 @@ impl Acc for FloatAcc {
 }
 
 /// The exact class norms (integers over `denom^k`) of every mask at the classes `wanted`
-/// (`(level, residue)`), by one walk through their common prefixes only.
+/// (`(level, residue)`), by one walk through their common prefixes only: the prefix of level
+/// `j` of the class `(k, r)` is `(j, r mod m^j)`, and `(j + 1, r' + m^j e)` is the child `e` of
+/// `(j, r')` (the masks are prepared for arity `m`).
 pub(super) fn exact_norms_at<T: ExactScalar>(
     masks: &[Prepared<T>],
     wanted: &HashSet<(usize, u64)>,
 ) -> HashMap<(usize, u64), Vec<BigInt>> {
+    let m = masks.first().map_or(2, Prepared::arity) as u64;
     let mut needed = HashSet::new();
     for &(k, p) in wanted {
+        let mut place = 1u64;
         for j in 1..=k {
-            needed.insert((j, p & ((1u64 << j) - 1)));
+            // m^j ≤ m^k ≤ 2^62: no overflow.
+            place *= m;
+            needed.insert((j, p % place));
         }
     }
     let mut out = HashMap::with_capacity(wanted.len());
     let unit = vec![vec![T::unit()]; masks.len()];
-    let mut stack: Vec<(usize, u64, Vec<Vec<T>>)> = vec![(0, 0, unit)];
-    while let Some((level, path, w)) = stack.pop() {
-        for e in 0..2u64 {
-            let key = (level + 1, path | (e << level));
+    let mut stack: Vec<(usize, u64, u64, Vec<Vec<T>>)> = vec![(0, 0, 1, unit)];
+    while let Some((level, path, place, w)) = stack.pop() {
+        for e in 0..m {
+            let key = (level + 1, path + e * place);
             if !needed.contains(&key) {
                 continue;
             }
@@ -162,7 +168,8 @@ pub(super) fn exact_norms_at<T: ExactScalar>(
             if wanted.contains(&key) {
                 out.insert(key, child.iter().map(|v| l1(v).to_big()).collect());
             }
-            stack.push((key.0, key.1, child));
+            // m^{level+1} ≤ 2^62 whenever level + 1 < k for a wanted class of level k.
+            stack.push((key.0, key.1, place.saturating_mul(m), child));
         }
     }
     out
@@ -178,6 +185,17 @@ pub(super) fn exact_norms_at<T: ExactScalar>(
 /// `‖ŵ_k − w_k‖₁ ≤ E_k = Σ_j U_{k−j} γ c (U_{j−1} + E_{j−1})` for any `U_m ≥ D_m`. `U_m` is the
 /// exact `D_m` (rounded up) for small `m`, then the submultiplicative `min_a U_a U_{m−a}`
 /// (`D_m = ‖S^m‖∞`): far below the a-priori `c^m`.
+///
+/// Nothing here assumes two maps per level; for arity `m`: `c` is the largest residue-class
+/// sum of `|d|` mod `m` (the largest column sum of every `T_e`, as for `m = 2`); a dot product
+/// `(T_e ŵ)_q` has at most `⌈|d|/m⌉ ≤ |d| ≤ n` terms; a class vector has at most
+/// `max(1, |d| − 1) ≤ n` entries (`L ≤ |d| − 1` gives `⌊(L + |d| − 2)/m⌋ + 1 ≤ |d| − 1`), so
+/// the `f64` `ℓ1` sum has `γ_n` relative error;
+/// one step makes at most `n²` products (the underflow term); the composed maps are residue
+/// classes of `C^{[k−j]}` mod `m^{k−j}`, so `D_{k−j}` of arity `m` bounds them. The factors
+/// `2` are a safety margin on the whole bound, and the candidates keep everything within
+/// twice the bound of the best (two computed values, each off by at most the bound).
+/// `U_m` uses the exact levels `1..=L` with `m^L ≤ 2^10` ([`model_levels`]).
 pub(super) struct ErrorModel {
     /// `|n̂ − ‖w_k‖₁| ≤ norm[mask][k−1]` for every class norm.
     pub(super) norm: Vec<Vec<f64>>,
@@ -194,18 +212,23 @@ pub(super) fn f64_up(x: &BigRational) -> f64 {
     f
 }
 
-/// Levels computed exactly first, for the [`ErrorModel`]'s `U_m`.
-pub(super) const MODEL_LEVELS: usize = 10;
+/// Levels computed exactly first, for the [`ErrorModel`]'s `U_m`: the binary walk's 10, and
+/// for arity `m` the largest `L` with `m^L ≤ 2^10` (about as many classes).
+pub(super) fn model_levels(arity: usize) -> usize {
+    super::levels_within(arity, 10).max(1)
+}
 
 pub(super) fn error_model(
     masks: &[Vec<BigRational>],
     ints: &[IntMask],
     k_max: usize,
+    arity: usize,
 ) -> ErrorModel {
     let u = f64::EPSILON / 2.0;
     let up = 1.0 + 8.0 * u;
-    let exact_levels = if k_max > MODEL_LEVELS {
-        NormsJob::try_new(masks, MODEL_LEVELS)
+    let levels = model_levels(arity);
+    let exact_levels = if k_max > levels {
+        NormsJob::try_new_arity(masks, levels, arity)
             .map(|j| j.with_threads(1).finish())
             .ok()
     } else {
@@ -214,7 +237,7 @@ pub(super) fn error_model(
     let mut norm = Vec::with_capacity(masks.len());
     let mut bounds = Vec::with_capacity(masks.len());
     for (mi, (mask, m)) in masks.iter().zip(ints).enumerate() {
-        let c = f64_up(&BigRational::new(m.growth(), m.denom.clone()));
+        let c = f64_up(&BigRational::new(m.growth(arity), m.denom.clone()));
         let n = mask.len().max(2) as f64;
         let gamma = |n: f64| n * u / (1.0 - n * u) * up;
         let g = gamma(n + 2.0);

@@ -10,7 +10,10 @@ use num_rational::BigRational;
 use super::check::{Candidates, FloatAcc, error_model, exact_norms_at, floats_ok};
 use super::scalar::{ExactScalar, IntMask, Prepared, exact_backend, fits};
 use super::walk::{ExactAcc, ExactBest, Phase, Share, share_nodes, split_level};
-use super::{Backend, JobStatus, LevelNorms, MAX_LEVELS, NormsError, default_threads, ratio};
+use super::{
+    Backend, JobStatus, LevelNorms, MAX_ARITY, MAX_LEVELS, NormsError, default_threads, max_levels,
+    ratio, walk_order,
+};
 use crate::job::{FINISH_BUDGET, Job};
 
 pub(super) enum Stage {
@@ -47,6 +50,8 @@ pub struct NormsJob {
     pub(super) masks: Vec<Vec<BigRational>>,
     pub(super) ints: Vec<IntMask>,
     pub(super) k_max: usize,
+    /// The number `m` of maps per level (the arity of the operator).
+    pub(super) arity: usize,
     pub(super) threads: usize,
     /// The level the tree is split at (fixed by `k_max`, so that every part and every fallback
     /// walk deals out the same subtrees).
@@ -63,6 +68,7 @@ impl std::fmt::Debug for NormsJob {
         f.debug_struct("NormsJob")
             .field("masks", &self.masks.len())
             .field("k_max", &self.k_max)
+            .field("arity", &self.arity)
             .field("threads", &self.threads)
             .field("split", &self.split)
             .field("backend", &self.backend)
@@ -75,9 +81,9 @@ impl std::fmt::Debug for NormsJob {
 impl Job for NormsJob {
     type Output = Vec<LevelNorms>;
 
-    /// Advances by at most `budget` class nodes (each costs `O(|d|²)`); with more than one
-    /// thread and `K > 12` (a split tree), by whole subtrees of `2^{K−split+1}` nodes, at least
-    /// one per thread.
+    /// Advances by at most `budget` class nodes (each costs `O(|d|²/m)`); with more than one
+    /// thread and a split tree (`K > 12` for `m = 2`), by whole subtrees of
+    /// `m + … + m^{K−split}` nodes, at least one per thread.
     fn step(&mut self, budget: u64) -> JobStatus {
         if matches!(self.stage, Stage::Pending) {
             self.stage = self.first_stage();
@@ -138,20 +144,64 @@ impl NormsJob {
     /// assert_eq!(NormsJob::try_new(&[], 3).err(), Some(NormsError::NoMasks));
     /// ```
     pub fn try_new(masks: &[Vec<BigRational>], k_max: usize) -> Result<Self, NormsError> {
-        if k_max > MAX_LEVELS {
+        Self::try_new_arity(masks, k_max, 2)
+    }
+
+    /// The walk for masks of an m-ary operator `(S u)_j = Σ_n d_{j − m n} u_n`, `m = arity`:
+    /// eq. (15)'s analogue `D_k = max_r Σ_n |C^{[k]}_{r + m^k n}|` over `r mod m^k`, with
+    /// `C^{[k]}(z) = d(z) d(z^m) … d(z^{m^{k−1}})`, by the walk over the m-ary tree of classes
+    /// (`m` maps `T_e` per level, `m^k` classes at level `k`). `arity = 2` is
+    /// [`try_new`](Self::try_new), result for result.
+    ///
+    /// Errors: [`NormsError::BadArity`] unless `2 ≤ arity ≤` [`MAX_ARITY`];
+    /// [`NormsError::TooDeep`] (`m = 2`) or [`NormsError::TooDeepForArity`] for
+    /// `k_max >` [`max_levels`]`(arity)`; [`NormsError::NoMasks`]. Callers cap `k_max` far
+    /// lower: [`max_k0`](super::max_k0) keeps `m^{k_max} ≤ 2^22` classes.
+    ///
+    /// ```
+    /// use subdepth_core::convolution::NormsJob;
+    /// use subdepth_core::{BigRational, Job};
+    /// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+    /// // The ternary 2-point interpolating scheme's difference mask, z²ã(z)/(1 + z + z²) with
+    /// // rules (1, 0), (2/3, 1/3), (1/3, 2/3): (1/3, 1/3, 1/3), and D_k = 3^-k.
+    /// let d = vec![q(1, 3), q(1, 3), q(1, 3)];
+    /// let job = NormsJob::try_new_arity(&[d], 4, 3)?;
+    /// assert_eq!(job.arity(), 3);
+    /// let levels = job.finish();
+    /// assert_eq!(levels[3].sup[0], q(1, 81));
+    /// assert!(levels[3].argmax[0] < 81); // a residue mod 3^4
+    /// # Ok::<(), subdepth_core::convolution::NormsError>(())
+    /// ```
+    pub fn try_new_arity(
+        masks: &[Vec<BigRational>],
+        k_max: usize,
+        arity: usize,
+    ) -> Result<Self, NormsError> {
+        if !(2..=MAX_ARITY).contains(&arity) {
+            return Err(NormsError::BadArity(arity));
+        }
+        if arity == 2 && k_max > MAX_LEVELS {
             return Err(NormsError::TooDeep(k_max));
+        }
+        if k_max > max_levels(arity) {
+            return Err(NormsError::TooDeepForArity {
+                k_max,
+                arity,
+                max: max_levels(arity),
+            });
         }
         if masks.is_empty() {
             return Err(NormsError::NoMasks);
         }
         let ints: Vec<IntMask> = masks.iter().map(|m| IntMask::new(m)).collect();
-        let backend = choose_backend(masks, &ints, k_max);
+        let backend = choose_backend(masks, &ints, k_max, arity);
         Ok(NormsJob {
             masks: masks.to_vec(),
             ints,
             k_max,
+            arity,
             threads: default_threads(),
-            split: split_level(k_max),
+            split: split_level(k_max, arity),
             share: Share::WHOLE,
             stage: Stage::Pending,
             result: None,
@@ -161,12 +211,12 @@ impl NormsJob {
 
     /// The stage the walk starts in, for its backend.
     pub(super) fn first_stage(&self) -> Stage {
-        let (k_max, split, share) = (self.k_max, self.split, self.share);
+        let (k_max, split, share, arity) = (self.k_max, self.split, self.share, self.arity);
         match self.backend {
             Backend::Int128 => {
-                let m = self.ints.iter().map(IntMask::to::<i128>).collect();
+                let m = self.ints.iter().map(|m| m.to::<i128>(arity)).collect();
                 let acc = ExactAcc::new(self.masks.len(), k_max);
-                Stage::Int(Phase::new(m, k_max, split, share, acc))
+                Stage::Int(Phase::new(m, k_max, arity, split, share, acc))
             }
             Backend::FloatThenExact => self.float_stage(),
             Backend::Wide | Backend::BigInt => self.exact_stage(k_max, Vec::new()).1,
@@ -174,8 +224,8 @@ impl NormsJob {
     }
 
     pub(super) fn float_stage(&self) -> Stage {
-        let (masks, k_max) = (&self.masks, self.k_max);
-        let model = error_model(masks, &self.ints, k_max);
+        let (masks, k_max, arity) = (&self.masks, self.k_max, self.arity);
+        let model = error_model(masks, &self.ints, k_max, arity);
         let paired = masks.len() >= 2;
         let cands = (0..k_max)
             .map(|i| {
@@ -197,24 +247,27 @@ impl NormsJob {
         };
         let m = masks
             .iter()
-            .map(|m| Prepared::new(m.iter().map(crate::exact::to_f64).collect(), |x| *x == 0.0))
+            .map(|m| {
+                let f = m.iter().map(crate::exact::to_f64).collect();
+                Prepared::new(f, arity, |x| *x == 0.0)
+            })
             .collect();
-        Stage::Float(Phase::new(m, k_max, self.split, self.share, acc))
+        Stage::Float(Phase::new(m, k_max, arity, self.split, self.share, acc))
     }
 
     /// An exact walk of (this job's share of) levels `1..=k` in the narrowest integers past
     /// `i128` that fit, split where the whole job is split.
     pub(super) fn exact_stage(&self, k: usize, partial: Vec<LevelNorms>) -> (Backend, Stage) {
-        let (ints, split, share) = (&self.ints, self.split, self.share);
-        match exact_backend(ints, k) {
+        let (ints, split, share, arity) = (&self.ints, self.split, self.share, self.arity);
+        match exact_backend(ints, k, arity) {
             Backend::Wide => {
-                let m = ints.iter().map(IntMask::to::<I256>).collect();
-                let phase = Phase::new(m, k, split, share, ExactAcc::new(ints.len(), k));
+                let m = ints.iter().map(|m| m.to::<I256>(arity)).collect();
+                let phase = Phase::new(m, k, arity, split, share, ExactAcc::new(ints.len(), k));
                 (Backend::Wide, Stage::Wide(phase, partial))
             }
             _ => {
-                let m = ints.iter().map(IntMask::to::<BigInt>).collect();
-                let phase = Phase::new(m, k, split, share, ExactAcc::new(ints.len(), k));
+                let m = ints.iter().map(|m| m.to::<BigInt>(arity)).collect();
+                let phase = Phase::new(m, k, arity, split, share, ExactAcc::new(ints.len(), k));
                 (Backend::BigInt, Stage::Big(phase, partial))
             }
         }
@@ -262,15 +315,22 @@ impl NormsJob {
         self.result.as_deref()
     }
 
-    /// The number of class nodes the walk visits in all (`2^{K+1} − 2` for the whole tree;
-    /// for a [`part`](Self::part), the top `2^{split+1} − 2` plus its subtrees).
+    /// The number of class nodes the walk visits in all (`m + m² + … + m^K` for the whole
+    /// tree, `2^{K+1} − 2` for `m = 2`; for a [`part`](Self::part), the top
+    /// `m + … + m^split` plus its subtrees).
     pub fn total_nodes(&self) -> u64 {
-        share_nodes(self.k_max, self.split, self.share)
+        share_nodes(self.k_max, self.split, self.share, self.arity)
     }
 
     /// The number of levels `K` walked.
     pub fn k_max(&self) -> usize {
         self.k_max
+    }
+
+    /// The arity `m`: the number of maps `T_e` per level, residues mod `m^k` (2 for
+    /// [`new`](Self::new) and [`try_new`](Self::try_new)).
+    pub fn arity(&self) -> usize {
+        self.arity
     }
 
     /// The levels this walk covered (a part may not cover every level).
@@ -324,16 +384,17 @@ impl NormsJob {
                 }
             }
         }
-        let exact = if fits(&self.ints, self.k_max, 254) {
-            let masks: Vec<Prepared<I256>> = self.ints.iter().map(IntMask::to::<I256>).collect();
+        let arity = self.arity;
+        let exact = if fits(&self.ints, self.k_max, 254, arity) {
+            let masks: Vec<Prepared<I256>> = self.ints.iter().map(|m| m.to(arity)).collect();
             exact_norms_at(&masks, &wanted)
         } else {
-            let masks: Vec<Prepared<BigInt>> =
-                self.ints.iter().map(IntMask::to::<BigInt>).collect();
+            let masks: Vec<Prepared<BigInt>> = self.ints.iter().map(|m| m.to(arity)).collect();
             exact_norms_at(&masks, &wanted)
         };
-        // Ties go to the class the depth-first walk meets first (the lowest bit-reversed path).
-        let order = |p: u64| std::cmp::Reverse(p.reverse_bits());
+        // Ties go to the class the depth-first walk meets first (the lowest digit-reversed
+        // path, bit-reversed for m = 2).
+        let order = |p: u64| std::cmp::Reverse(walk_order(p, arity));
         let mut levels = Vec::with_capacity(self.k_max);
         for (i, per) in cands.iter().enumerate() {
             let k = i + 1;
@@ -413,12 +474,13 @@ pub(super) fn choose_backend(
     masks: &[Vec<BigRational>],
     ints: &[IntMask],
     k_max: usize,
+    arity: usize,
 ) -> Backend {
-    if k_max == 0 || fits(ints, k_max, 126) {
+    if k_max == 0 || fits(ints, k_max, 126, arity) {
         Backend::Int128
     } else if floats_ok(masks) {
         Backend::FloatThenExact
     } else {
-        exact_backend(ints, k_max)
+        exact_backend(ints, k_max, arity)
     }
 }

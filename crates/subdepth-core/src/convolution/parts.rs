@@ -6,7 +6,8 @@
 //! level by level, the maximum of eq. (15) (and of the shared-`j` product) over the parts.
 //! Since the walk breaks ties for the class it meets first in depth-first order, which is the
 //! residue whose bit-reversal is smallest (bit `ℓ − 1` of `r` is the step `e_ℓ` taken at level
-//! `ℓ`), the merge breaks ties the same way and gives exactly what one unsplit walk gives.
+//! `ℓ`; for arity `m` the base-`m` digit-reversal, [`super::walk_order`]), the merge breaks ties
+//! the same way and gives exactly what one unsplit walk gives.
 
 use num_rational::BigRational;
 
@@ -19,13 +20,16 @@ impl NormsJob {
     /// residue classes of eq. (15); [`merge_levels`] joins the parts' results into exactly the
     /// unsplit walk's.
     ///
-    /// The split is deterministic: the tree is split at level `split = min(8, K − 10)` for
-    /// `K > 12`; part 0 keeps the classes of levels `1..=split` (every part walks those
+    /// The split is deterministic: the binary tree is split at level `split = min(8, K − 10)`
+    /// for `K > 12`; part 0 keeps the classes of levels `1..=split` (every part walks those
     /// `2^{split+1} − 2` nodes to reach its subtrees, a negligible cost), and the `2^split`
     /// subtrees below are dealt out in contiguous ranges in depth-first order, part `i`
     /// getting subtrees `⌊i·2^split/n⌋..⌊(i+1)·2^split/n⌋` (so a part may get none when `n` is
     /// larger than `2^split`). For `K ≤ 12` the tree is not split: part 0 walks everything
-    /// and the others nothing (their result is empty). The result of a part lists only the
+    /// and the others nothing (their result is empty). For arity `m`
+    /// ([`try_new_arity`](Self::try_new_arity)), with `L(b)` the largest `k` with
+    /// `m^k ≤ 2^b`: `split = min(L(8), K − L(10))` for `K > L(12)`, `m^split` subtrees dealt
+    /// out the same way (merge with [`merge_levels_arity`]). The result of a part lists only the
     /// levels it covers, each the maximum over its own classes; [`Job::progress`] is the
     /// part's own fraction. Calling it on a job already stepped starts the walk over.
     ///
@@ -51,7 +55,7 @@ impl NormsJob {
         self.share = Share { index, count };
         self.stage = Stage::Pending;
         self.result = None;
-        self.backend = choose_backend(&self.masks, &self.ints, self.k_max);
+        self.backend = choose_backend(&self.masks, &self.ints, self.k_max, self.arity);
         Ok(self)
     }
 
@@ -61,12 +65,27 @@ impl NormsJob {
     }
 }
 
-/// Does `(value, residue)` come before the best so far in the walk's order: larger, or equal
-/// and met first depth-first (the smaller bit-reversed residue)?
+/// Does `(value, residue)` come before the best so far in the binary walk's order: larger, or
+/// equal and met first depth-first (the smaller bit-reversed residue)? [`better_arity`] with
+/// `m = 2`.
 pub(crate) fn better<T: Ord>(value: &T, residue: u64, best: &T, best_residue: u64) -> bool {
+    better_arity(value, residue, best, best_residue, 2)
+}
+
+/// As [`better`] for the walk of arity `m`: equal values go to the residue met first
+/// depth-first, the smaller digit-reversed one ([`walk_order`](super::walk_order)).
+pub(crate) fn better_arity<T: Ord>(
+    value: &T,
+    residue: u64,
+    best: &T,
+    best_residue: u64,
+    arity: usize,
+) -> bool {
     match value.cmp(best) {
         std::cmp::Ordering::Greater => true,
-        std::cmp::Ordering::Equal => residue.reverse_bits() < best_residue.reverse_bits(),
+        std::cmp::Ordering::Equal => {
+            super::walk_order(residue, arity) < super::walk_order(best_residue, arity)
+        }
         std::cmp::Ordering::Less => false,
     }
 }
@@ -78,7 +97,37 @@ pub(crate) fn better<T: Ord>(value: &T, residue: u64, best: &T, best_residue: u6
 ///
 /// An error if the parts do not fit together: a level of `1..=K` that no part covers (a part
 /// missing), or levels with different numbers of masks.
+///
+/// For binary walks ([`NormsJob::new`]); [`merge_levels_arity`] for any arity.
 pub fn merge_levels(parts: Vec<Vec<LevelNorms>>) -> Result<Vec<LevelNorms>, NormsError> {
+    merge_levels_arity(parts, 2)
+}
+
+/// [`merge_levels`] for the parts of a walk of arity `m` ([`NormsJob::try_new_arity`]): the
+/// same maximum of eq. (15)'s m-ary analogue over the parts, ties broken for the residue the
+/// unsplit m-ary walk meets first (the smallest digit-reversed one), so again exactly the
+/// unsplit walk's result. `arity = 2` is [`merge_levels`].
+///
+/// ```
+/// use subdepth_core::convolution::{merge_levels_arity, NormsJob};
+/// use subdepth_core::{BigRational, Job};
+/// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+/// let mask = vec![q(-1, 9), q(1, 3), q(2, 3), q(1, 3), q(-1, 9), q(1, 27)];
+/// let job = || NormsJob::try_new_arity(&[mask.clone()], 9, 3);
+/// let whole = job()?.finish();
+/// let parts = (0..4)
+///     .map(|i| job()?.part(i, 4).map(Job::finish))
+///     .collect::<Result<Vec<_>, _>>()?;
+/// assert_eq!(merge_levels_arity(parts, 3)?, whole);
+/// # Ok::<(), subdepth_core::convolution::NormsError>(())
+/// ```
+pub fn merge_levels_arity(
+    parts: Vec<Vec<LevelNorms>>,
+    arity: usize,
+) -> Result<Vec<LevelNorms>, NormsError> {
+    if !(2..=super::MAX_ARITY).contains(&arity) {
+        return Err(NormsError::BadArity(arity));
+    }
     let k_max = parts.iter().flatten().map(|l| l.k).max().unwrap_or(0);
     let mut merged: Vec<Option<LevelNorms>> = vec![None; k_max];
     for level in parts.into_iter().flatten() {
@@ -96,13 +145,13 @@ pub fn merge_levels(parts: Vec<Vec<LevelNorms>>) -> Result<Vec<LevelNorms>, Norm
             )));
         }
         for (i, (s, r)) in level.sup.into_iter().zip(level.argmax).enumerate() {
-            if better(&s, r, &m.sup[i], m.argmax[i]) {
+            if better_arity(&s, r, &m.sup[i], m.argmax[i], arity) {
                 m.sup[i] = s;
                 m.argmax[i] = r;
             }
         }
         if let (Some((s, r)), Some((best, best_r))) = (level.shared, m.shared.as_mut())
-            && better::<BigRational>(&s, r, best, *best_r)
+            && better_arity::<BigRational>(&s, r, best, *best_r, arity)
         {
             *best = s;
             *best_r = r;

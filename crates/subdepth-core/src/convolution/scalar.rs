@@ -1,6 +1,6 @@
 //! The arithmetic of the walk: the scalar types (exact `i128`, 256-bit and big integers, and
-//! `f64`), one step of the class recursion of eq. (10), and the a-priori bound that picks the
-//! narrowest exact type.
+//! `f64`), one step `T_e` of the class recursion of eq. (10) for `m` maps per level, and the
+//! a-priori bound that picks the narrowest exact type.
 
 use std::cmp::Ordering;
 
@@ -128,51 +128,72 @@ impl ExactScalar for BigInt {
     }
 }
 
-/// A mask prepared for [`apply`]: its even- and odd-indexed coefficients, each without its
-/// leading and trailing zeros (interpolatory masks are half zeros).
+/// A mask prepared for [`apply`] with arity `m`: its coefficients split by residue mod `m`,
+/// each part without its leading and trailing zeros (interpolatory masks are mostly zeros).
 #[derive(Clone, Debug)]
 pub(super) struct Prepared<T> {
     /// `d.len()`.
     pub(super) len: usize,
-    /// `parts[π] = (j0, [d_{2j+π} for j = j0, j0 + 1, …])`.
-    pub(super) parts: [(usize, Vec<T>); 2],
+    /// `parts[π] = (j0, [d_{m j+π} for j = j0, j0 + 1, …])`, `π = 0..m` (`(0, [])` if that
+    /// residue holds only zeros).
+    pub(super) parts: Vec<(usize, Vec<T>)>,
 }
 
 impl<T: Scalar> Prepared<T> {
-    pub(super) fn new(d: Vec<T>, zero: impl Fn(&T) -> bool) -> Self {
+    /// Splits `d` for the `arity` maps `T_0 … T_{m−1}` (`arity ≥ 1`).
+    pub(super) fn new(d: Vec<T>, arity: usize, zero: impl Fn(&T) -> bool) -> Self {
         let part = |pi: usize| {
-            let c: Vec<&T> = d.iter().skip(pi).step_by(2).collect();
-            let first = c.iter().position(|x| !zero(x)).unwrap_or(c.len());
-            let last = c.iter().rposition(|x| !zero(x)).map_or(first, |i| i + 1);
-            (first, c[first..last].iter().map(|x| (*x).clone()).collect())
+            let c: Vec<&T> = d.iter().skip(pi).step_by(arity).collect();
+            match c.iter().position(|x| !zero(x)) {
+                None => (0, Vec::new()),
+                Some(first) => {
+                    let last = c.iter().rposition(|x| !zero(x)).map_or(first, |i| i + 1);
+                    (first, c[first..last].iter().map(|x| (*x).clone()).collect())
+                }
+            }
         };
         Prepared {
             len: d.len(),
-            parts: [part(0), part(1)],
+            parts: (0..arity).map(part).collect(),
         }
+    }
+
+    /// The arity `m` the mask was split for.
+    pub(super) fn arity(&self) -> usize {
+        self.parts.len()
     }
 }
 
-/// One step of the class recursion: `(T_e w)_q = Σ_p d_{e+2q−p} w_p`, as one
-/// `out[q] += d_{e+2q−p} w_p` sweep over `q` per `p` (the coefficients of one parity are
-/// contiguous; each `out[q]` is still a plain sum of its products).
+/// One step of the class recursion, `e < m`: `(T_e w)_q = Σ_p d_{e+mq−p} w_p` (for `m = 2` the
+/// binary `d_{e+2q−p}`), as one `out[q] += d_{e+mq−p} w_p` sweep over `q` per `p` (the
+/// coefficients of one residue mod `m` are contiguous; each `out[q]` is still a plain sum of
+/// its products).
 pub(super) fn apply<T: Scalar>(e: usize, d: &Prepared<T>, w: &[T], out: &mut Vec<T>) {
     out.clear();
+    let m = d.arity();
     let (ld, lw) = (d.len, w.len());
     if ld == 0 || lw == 0 || lw + ld - 2 < e {
         return;
     }
-    let n = (lw + ld - 2 - e) / 2 + 1;
+    // The largest q with a term: e + m q − p ≤ ld − 1 for p ≤ lw − 1.
+    let n = (lw + ld - 2 - e) / m + 1;
     out.resize(n, T::default());
-    for (p, wp) in w.iter().enumerate() {
-        // e + 2q − p = 2j + π with t = p − e ≥ −1: π = t mod 2 and q = j + (t + π)/2.
-        let t1 = p + 1 - e; // t + 1 ≥ 0
-        let pi = 1 - (t1 & 1);
-        let shift = (t1 + pi - 1) / 2;
+    // e + m q − p = m j + π with π = (e − p) mod m and q = j + s, s = (p + π − e)/m ≥ 0:
+    // from p = 0 (π = e, s = 0), each next p lowers π by one, wrapping to m − 1 with s + 1.
+    let (mut pi, mut s) = (e, 0usize);
+    for wp in w {
         let (j0, part) = &d.parts[pi];
-        let start = shift + j0;
-        for (o, dv) in out[start..start + part.len()].iter_mut().zip(part) {
-            T::mul_add(o, dv, wp);
+        if !part.is_empty() {
+            let start = s + j0;
+            for (o, dv) in out[start..start + part.len()].iter_mut().zip(part) {
+                T::mul_add(o, dv, wp);
+            }
+        }
+        if pi == 0 {
+            pi = m - 1;
+            s += 1;
+        } else {
+            pi -= 1;
         }
     }
 }
@@ -201,39 +222,40 @@ impl IntMask {
             .collect();
         IntMask { coeffs, denom }
     }
-    /// `max(Σ_even |d|, Σ_odd |d|)` in integer units: the growth factor of `‖·‖₁` per level.
-    pub(super) fn growth(&self) -> BigInt {
-        let mut s = [BigInt::zero(), BigInt::zero()];
+    /// `max_π Σ_{i ≡ π mod m} |d_i|` in integer units (for `m = 2`: `max(Σ_even |d|, Σ_odd |d|)`):
+    /// the largest column sum of every map `T_e`, so the growth factor of `‖·‖₁` per level.
+    pub(super) fn growth(&self, arity: usize) -> BigInt {
+        let mut s = vec![BigInt::zero(); arity.max(1)];
         for (i, c) in self.coeffs.iter().enumerate() {
-            s[i % 2] += c.abs();
+            s[i % arity.max(1)] += c.abs();
         }
-        let [a, b] = s;
-        a.max(b)
+        s.into_iter().max().unwrap_or_default()
     }
-    pub(super) fn to<T: ExactScalar>(&self) -> Prepared<T> {
+    pub(super) fn to<T: ExactScalar>(&self, arity: usize) -> Prepared<T> {
         let c = self
             .coeffs
             .iter()
             .map(|c| T::from_big(c).expect("bound checked"))
             .collect();
-        Prepared::new(c, |x| *x == T::default())
+        Prepared::new(c, arity, |x| *x == T::default())
     }
 }
 
-/// Does every intermediate integer of an exact walk of `k_max` levels stay below `2^bits`?
-/// Class `ℓ1` norms grow by at most `growth` per level; entries and partial sums are bounded
-/// by `growth` times the parent's norm.
-pub(super) fn fits(ints: &[IntMask], k_max: usize, bits: u32) -> bool {
+/// Does every intermediate integer of an exact walk of `k_max` levels with `arity` maps per
+/// level stay below `2^bits`? Class `ℓ1` norms grow by at most `growth` per level (the number
+/// of maps enters only through `growth`, the residue-class sums mod `m` of the mask); entries
+/// and partial sums are bounded by `growth` times the parent's norm.
+pub(super) fn fits(ints: &[IntMask], k_max: usize, bits: u32, arity: usize) -> bool {
     let limit = BigInt::one() << bits;
     ints.iter().all(|m| {
-        num_traits::pow(m.growth().max(BigInt::one()), k_max.max(1)) < limit
+        num_traits::pow(m.growth(arity).max(BigInt::one()), k_max.max(1)) < limit
             && m.coeffs.iter().all(|c| c.abs() < limit)
     })
 }
 
 /// The exact backend past `i128` for `k` levels: 256-bit integers where they provably fit.
-pub(super) fn exact_backend(ints: &[IntMask], k: usize) -> Backend {
-    if fits(ints, k, 254) {
+pub(super) fn exact_backend(ints: &[IntMask], k: usize, arity: usize) -> Backend {
+    if fits(ints, k, 254, arity) {
         Backend::Wide
     } else {
         Backend::BigInt

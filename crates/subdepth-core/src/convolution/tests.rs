@@ -35,16 +35,16 @@ fn forced(masks: &[Vec<BigRational>], k: usize, backend: Backend) -> NormsJob {
     job.stage = match backend {
         Backend::FloatThenExact => job.float_stage(),
         Backend::Wide | Backend::BigInt => {
-            let (ints, split) = (&job.ints, job.split);
+            let (ints, split, arity) = (&job.ints, job.split, job.arity);
             let share = Share::WHOLE;
             if backend == Backend::Wide {
-                let m = ints.iter().map(IntMask::to::<I256>).collect();
+                let m = ints.iter().map(|m| m.to::<I256>(arity)).collect();
                 let acc = ExactAcc::new(masks.len(), k);
-                Stage::Wide(Phase::new(m, k, split, share, acc), Vec::new())
+                Stage::Wide(Phase::new(m, k, arity, split, share, acc), Vec::new())
             } else {
-                let m = ints.iter().map(IntMask::to::<BigInt>).collect();
+                let m = ints.iter().map(|m| m.to::<BigInt>(arity)).collect();
                 let acc = ExactAcc::new(masks.len(), k);
-                Stage::Big(Phase::new(m, k, split, share, acc), Vec::new())
+                Stage::Big(Phase::new(m, k, arity, split, share, acc), Vec::new())
             }
         }
         Backend::Int128 => return job,
@@ -125,14 +125,14 @@ proptest! {
         let mask: Vec<BigRational> = mask.into_iter().map(|(n, d)| q(n, d)).collect();
         let k = 12;
         let ints = vec![IntMask::new(&mask)];
-        let model = error_model(std::slice::from_ref(&mask), &ints, k);
-        let fm = vec![Prepared::new(mask.iter().map(crate::exact::to_f64).collect(), |x| *x == 0.0)];
-        let bm = vec![ints[0].to::<BigInt>()];
+        let model = error_model(std::slice::from_ref(&mask), &ints, k, 2);
+        let fm = vec![Prepared::new(mask.iter().map(crate::exact::to_f64).collect(), 2, |x| *x == 0.0)];
+        let bm = vec![ints[0].to::<BigInt>(2)];
         let mut floats = HashMap::new();
-        let mut w = Walk::new(vec![vec![1.0]], 0, 0, k, 10);
+        let mut w = Walk::new(vec![vec![1.0]], 0, 0, k, 10, 2);
         w.run(&fm, u64::MAX, &mut |l, p, v| { floats.insert((l, p), l1(&v[0])); });
         let mut exact = HashMap::new();
-        let mut w = Walk::new(vec![vec![BigInt::one()]], 0, 0, k, 10);
+        let mut w = Walk::new(vec![vec![BigInt::one()]], 0, 0, k, 10, 2);
         w.run(&bm, u64::MAX, &mut |l, p, v| { exact.insert((l, p), l1(&v[0])); });
         for ((l, p), f) in &floats {
             let e = ratio(exact[&(*l, *p)].clone(), &ints[0].denom, *l);

@@ -1,10 +1,12 @@
-//! The walk over the binary tree of residue classes (eq. 10: the class `r' + 2^{k−1} e` of
-//! level `k` is `T_e` applied to the class `r'` of level `k − 1`): an explicit-stack
-//! depth-first walk, what it keeps of each class, and the split of the tree into subtrees
-//! walked on several threads (or dealt out to the parts of [`super::NormsJob::part`]).
+//! The walk over the m-ary tree of residue classes (eq. 10: the class `r' + m^{k−1} e`,
+//! `e = 0..m−1`, of level `k` is `T_e` applied to the class `r'` of level `k − 1`; the binary
+//! tree for `m = 2`): an explicit-stack depth-first walk, what it keeps of each class, and the
+//! split of the tree into subtrees walked on several threads (or dealt out to the parts of
+//! [`super::NormsJob::part`]).
 
 use std::cmp::Ordering;
 
+use super::levels_within;
 use super::scalar::{ExactScalar, Prepared, Scalar, apply, l1};
 
 /// An explicit-stack depth-first walk over the classes of levels `base + 1..=k_max` below one
@@ -14,9 +16,14 @@ pub(super) struct Walk<T> {
     pub(super) k_max: usize,
     /// `frames[i][mask]`: the class vectors of the node at level `base + i` on the current path.
     pub(super) frames: Vec<Vec<Vec<T>>>,
-    pub(super) next: Vec<u8>,
+    /// `next[i]`: the next digit `e` to take below the node at level `base + i` (`m`: done).
+    pub(super) next: Vec<u32>,
     pub(super) depth: usize,
-    pub(super) path: u64,
+    /// `paths[i]`: the residue of the node at level `base + i` on the current path.
+    pub(super) paths: Vec<u64>,
+    /// `place[i] = m^{base+i}`: the weight of the digit taken below level `base + i`.
+    pub(super) place: Vec<u64>,
+    pub(super) arity: u32,
     pub(super) done: bool,
     pub(super) visited: u64,
 }
@@ -28,17 +35,31 @@ impl<T: Scalar> Walk<T> {
         root_path: u64,
         k_max: usize,
         cap: usize,
+        arity: usize,
     ) -> Self {
         let levels = k_max - base;
         let mut frames = vec![vec![Vec::with_capacity(cap); root.len()]; levels + 1];
         frames[0] = root;
+        let mut paths = vec![0; levels + 1];
+        paths[0] = root_path;
+        // m^{base+i} ≤ m^{k_max−1}: fits, since k_max ≤ max_levels(m) (m^{k_max} ≤ 2^62).
+        let first = (arity as u64).pow(base as u32);
+        let place = (0..levels)
+            .scan(first, |p, _| {
+                let here = *p;
+                *p = p.saturating_mul(arity as u64);
+                Some(here)
+            })
+            .collect();
         Walk {
             base,
             k_max,
             frames,
             next: vec![0; levels + 1],
             depth: 0,
-            path: root_path,
+            paths,
+            place,
+            arity: arity as u32,
             done: levels == 0,
             visited: 0,
         }
@@ -53,7 +74,7 @@ impl<T: Scalar> Walk<T> {
     ) -> bool {
         while !self.done && budget > 0 {
             let e = self.next[self.depth];
-            if e == 2 {
+            if e == self.arity {
                 if self.depth == 0 {
                     self.done = true;
                     break;
@@ -67,14 +88,15 @@ impl<T: Scalar> Walk<T> {
             for (i, d) in masks.iter().enumerate() {
                 apply(e as usize, d, &lo[self.depth][i], &mut hi[0][i]);
             }
-            let bit = self.base + self.depth;
-            let path = (self.path & ((1u64 << bit) - 1)) | (u64::from(e) << bit);
-            visit(bit + 1, path, &hi[0]);
+            let level = self.base + self.depth;
+            // r = r' + m^{level} e (for m = 2: the bit `e` at position `level`).
+            let path = self.paths[self.depth] + u64::from(e) * self.place[self.depth];
+            visit(level + 1, path, &hi[0]);
             self.visited += 1;
             budget -= 1;
-            if bit + 1 < self.k_max {
+            if level + 1 < self.k_max {
                 self.depth = child;
-                self.path = path;
+                self.paths[child] = path;
                 self.next[child] = 0;
             }
         }
@@ -173,15 +195,24 @@ impl<T: ExactScalar> Acc for ExactAcc<T> {
     }
 }
 
-/// The level at which the tree is split into independent subtrees (`2^split` of them).
-pub(crate) fn split_level(k_max: usize) -> usize {
-    if k_max > 12 { (k_max - 10).min(8) } else { 0 }
+/// The level at which the tree is split into independent subtrees (`m^split` of them): for
+/// `m = 2`, `min(8, K − 10)` when `K > 12`, else no split. For any arity, with `L(b)` the
+/// largest `k` with `m^k ≤ 2^b`: `min(L(8), K − L(10))` when `K > L(12)` (at most 256 subtrees
+/// of at least `2^10` classes each, a tree of more than `2^12` classes), else 0.
+pub(crate) fn split_level(k_max: usize, arity: usize) -> usize {
+    if k_max > levels_within(arity, 12) {
+        (k_max - levels_within(arity, 10)).min(levels_within(arity, 8))
+    } else {
+        0
+    }
 }
 
 /// Which share of the tree of classes a walk covers: part `index` of `count` (see
 /// [`NormsJob::part`]). Part 0 owns the levels `1..=split` (the top of the tree, which every
 /// part walks to find its subtrees); the `2^split` subtrees below are dealt out in contiguous
 /// ranges in depth-first order.
+///
+/// Its `range` takes the number of subtrees, `m^split`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Share {
     pub(crate) index: usize,
@@ -204,6 +235,7 @@ impl Share {
 pub(super) struct Phase<A: Acc> {
     pub(super) masks: Vec<Prepared<A::T>>,
     pub(super) k_max: usize,
+    pub(super) arity: usize,
     pub(super) split: usize,
     pub(super) cap: usize,
     pub(super) top: Option<Walk<A::T>>,
@@ -220,14 +252,17 @@ pub(super) struct Phase<A: Acc> {
 }
 
 impl<A: Acc> Phase<A> {
-    /// The walk of `share` of the tree of levels `1..=k_max`, split at `split ≤ k_max`.
+    /// The walk of `share` of the tree of levels `1..=k_max`, `arity` maps per level (the
+    /// masks are prepared for it), split at `split ≤ k_max`.
     pub(super) fn new(
         masks: Vec<Prepared<A::T>>,
         k_max: usize,
+        arity: usize,
         split: usize,
         share: Share,
         acc: A,
     ) -> Self {
+        debug_assert!(masks.iter().all(|m| m.arity() == arity));
         let split = split.min(k_max);
         let cap = masks.iter().map(|m| m.len).max().unwrap_or(1) + 2;
         let unit = vec![vec![A::T::unit()]; masks.len()];
@@ -236,18 +271,20 @@ impl<A: Acc> Phase<A> {
             let range = if owns_top { 0..1 } else { 0..0 };
             (None, vec![(0, unit)], range)
         } else {
-            let range = share.range(1usize << split);
-            (Some(Walk::new(unit, 0, 0, split, cap)), Vec::new(), range)
+            let range = share.range(subtrees(split, arity));
+            let top = Walk::new(unit, 0, 0, split, cap, arity);
+            (Some(top), Vec::new(), range)
         };
         Phase {
             masks,
             k_max,
+            arity,
             split,
             cap,
             top,
             owns_top,
             next_root: range.start,
-            total: share_nodes(k_max, split, share),
+            total: share_nodes(k_max, split, share, arity),
             range,
             roots,
             current: None,
@@ -266,7 +303,7 @@ impl<A: Acc> Phase<A> {
 
     pub(super) fn subtree(&mut self, i: usize) -> Walk<A::T> {
         let (path, root) = std::mem::take(&mut self.roots[i]);
-        Walk::new(root, self.split, path, self.k_max, self.cap)
+        Walk::new(root, self.split, path, self.k_max, self.cap, self.arity)
     }
 
     /// Advances by about `budget` nodes (exactly at most `budget` with one thread or an unsplit
@@ -328,8 +365,9 @@ impl<A: Acc> Phase<A> {
 
     /// Walks the next subtrees on `threads` threads and merges them in depth-first order.
     pub(super) fn parallel_batch(&mut self, budget: u64, threads: usize) {
-        let per = nodes(self.k_max) - nodes(self.split);
-        let per = (per >> self.split).max(1);
+        let m = self.arity;
+        let per = nodes(self.k_max, m) - nodes(self.split, m);
+        let per = (per / subtrees(self.split, m) as u64).max(1);
         let remaining = self.roots.len() - self.next_root;
         let n = ((budget / per) as usize).max(threads).min(remaining);
         let start = self.next_root;
@@ -387,17 +425,36 @@ pub(super) fn run_parallel<A: Acc>(walks: &[Slot<A>], masks: &[Prepared<A::T>], 
 }
 
 /// The number of class nodes a walk of `share` visits: the top `nodes(split)` and its subtrees
-/// of `(nodes(k_max) − nodes(split)) / 2^split` nodes each.
-pub(super) fn share_nodes(k_max: usize, split: usize, share: Share) -> u64 {
+/// of `(nodes(k_max) − nodes(split)) / m^split` nodes each.
+pub(super) fn share_nodes(k_max: usize, split: usize, share: Share, arity: usize) -> u64 {
     let split = split.min(k_max);
     if split == 0 {
-        return if share.index == 0 { nodes(k_max) } else { 0 };
+        return if share.index == 0 {
+            nodes(k_max, arity)
+        } else {
+            0
+        };
     }
-    let per = (nodes(k_max) - nodes(split)) >> split;
-    nodes(split) + per * share.range(1usize << split).len() as u64
+    let n = subtrees(split, arity);
+    let per = (nodes(k_max, arity) - nodes(split, arity)) / n as u64;
+    nodes(split, arity) + per * share.range(n).len() as u64
 }
 
-/// The number of class nodes of levels `1..=k` (`2^{k+1} − 2`).
-pub(super) fn nodes(k: usize) -> u64 {
-    if k == 0 { 0 } else { (1u64 << (k + 1)) - 2 }
+/// The number of class nodes of levels `1..=k`: `m + m² + … + m^k` (`2^{k+1} − 2` for
+/// `m = 2`). Below `2 m^k ≤ 2^63` for `k ≤ max_levels(m)`.
+pub(super) fn nodes(k: usize, arity: usize) -> u64 {
+    if arity == 2 {
+        return if k == 0 { 0 } else { (1u64 << (k + 1)) - 2 };
+    }
+    let (mut total, mut level) = (0u64, 1u64);
+    for _ in 0..k {
+        level = level.saturating_mul(arity as u64);
+        total = total.saturating_add(level);
+    }
+    total
+}
+
+/// The number of subtrees below the split level, `m^split` (small: `m^split ≤ 2^8`).
+pub(super) fn subtrees(split: usize, arity: usize) -> usize {
+    arity.pow(split as u32)
 }
