@@ -1,4 +1,6 @@
-//! `subdepth schemes`: the presets, their rules and equations.
+//! `subdepth schemes`: the presets, their rules and equations, and the arity of each (the text
+//! lists `arity: m` and the rules `a2 …` for `m > 2`, so a binary preset's lines are as before;
+//! the JSON has `"arity"` and `"rules"` for every preset).
 
 use crate::args::SchemesArgs;
 use subdepth_core::presets::PRESETS;
@@ -14,6 +16,8 @@ pub(crate) fn run(a: &SchemesArgs) -> Result<(), String> {
                     "source": p.source,
                     "a0": p.a0,
                     "a1": p.a1,
+                    "arity": p.arity(),
+                    "rules": p.rule_texts(),
                     "params": p.params.iter().map(|q| serde_json::json!({
                         "name": q.name, "default": q.default, "doc": q.doc
                     })).collect::<Vec<_>>(),
@@ -29,8 +33,12 @@ pub(crate) fn run(a: &SchemesArgs) -> Result<(), String> {
     for p in PRESETS {
         println!("{:<10} {}", p.name, p.title);
         println!("{:<10} source: {}", "", p.source);
-        println!("{:<10} a0 = ({})", "", p.a0.join(", "));
-        println!("{:<10} a1 = ({})", "", p.a1.join(", "));
+        if p.arity() > 2 {
+            println!("{:<10} arity: {}", "", p.arity());
+        }
+        for (e, rule) in p.rule_texts().iter().enumerate() {
+            println!("{:<10} a{e} = ({})", "", rule.join(", "));
+        }
         for q in p.params {
             println!(
                 "{:<10} parameter {} = {} ({})",

@@ -24,28 +24,15 @@ pub use parts::PartInfo;
 /// For arity `m` see [`max_k0`].
 pub const MAX_K0: usize = 22;
 
-/// The most residue classes the deepest level of the walk may have, `2^22` (binary:
-/// `2^{MAX_K0}`); it caps k0 for every arity ([`max_k0`]).
-pub const MAX_CLASSES: u64 = 1 << 22;
-
-/// The largest k0 accepted for arity `m`: the largest `k` with `m^k ≤ 2^22` ([`MAX_CLASSES`]:
-/// level `k` of the walk has `m^k` residue classes mod `m^k`, eq. 15 for arity `m`), at least 1.
-/// m = 2: 22, 3: 13, 4: 11, 5: 9, 6: 8, 7: 7, 8: 7.
+/// The largest k0 accepted for arity `m` (the walk's cap, re-exported): the largest `k` with
+/// `m^k ≤ 2^22`, so that level `k` of the walk has at most `2^22` residue classes mod `m^k`
+/// (eq. 15 for arity `m`). m = 2: 22, 3: 13, 4: 11, 5: 9, 6: 8, 7: 7, 8: 7.
 ///
 /// ```
 /// use subdepth_core::constants::max_k0;
 /// assert_eq!([2, 3, 4, 5, 6, 7, 8].map(max_k0), [22, 13, 11, 9, 8, 7, 7]);
 /// ```
-pub fn max_k0(arity: usize) -> usize {
-    let m = arity.max(2) as u64;
-    let mut k = 0;
-    let mut classes = 1u64;
-    while classes.saturating_mul(m) <= MAX_CLASSES {
-        classes *= m;
-        k += 1;
-    }
-    k.max(1)
-}
+pub use crate::convolution::max_k0;
 
 /// Which reading of the paper produced a number.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -400,13 +387,7 @@ fn walk(
     k_max: usize,
     arity: usize,
 ) -> Result<NormsJob, ConstantsError> {
-    // Until the m-ary walk (ARITY-WALK-API, branch mwalk) is merged: binary only.
-    if arity != 2 {
-        return Err(ConstantsError::Part(NormsError::PartsMismatch(format!(
-            "arity {arity}: the m-ary walk is not merged yet"
-        ))));
-    }
-    Ok(NormsJob::try_new(masks, k_max)?)
+    Ok(NormsJob::try_new_arity(masks, k_max, arity)?)
 }
 
 /// Curve constants `D_1..D_K` (eq. 15) in `mode`.

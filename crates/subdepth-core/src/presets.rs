@@ -40,7 +40,8 @@ pub struct Preset {
     /// Free parameters with defaults.
     pub params: &'static [ParamSpec],
     /// Parameter values the paper's tables used where they differ from the default
-    /// (found by docs/PAPER-FINDINGS.md): `(table, name, value)`.
+    /// (found by docs/PAPER-FINDINGS.md): `(table, name, value)`. For a preset of arity
+    /// `m > 2` the table is the ternary paper's (docs/ternary-findings.md).
     pub paper_params: &'static [(u32, &'static str, &'static str)],
 }
 
@@ -95,7 +96,22 @@ const W_WEISSMAN: ParamSpec = ParamSpec {
     range: ("0", "1/25"),
 };
 
-/// Every preset, in the order they are listed.
+const A_TERNARY3: ParamSpec = ParamSpec {
+    name: "a",
+    default: "2/9",
+    doc: "the outer weight; 2/9 gives quadratic Lagrange interpolation, the ternary paper's Table 1 used 0.2778 (docs/ternary-findings.md); the family's C¹ range is not re-derived here",
+    range: ("1/9", "1/3"),
+};
+const MU_HIDS: ParamSpec = ParamSpec {
+    name: "mu",
+    default: "1/12",
+    doc: "tension; C² for 1/15 < mu < 1/9 (as quoted in the literature, not re-derived here), 1/27 gives cubic Lagrange (Lian's 3-ary 4-point scheme), 1/12 is the ternary paper's Table 1",
+    range: ("0", "1/9"),
+};
+
+/// Every preset, in the order they are listed: the binary ones (the seed paper's eqs. 28-32 and
+/// classics), then the published ternary (m = 3) and quaternary (m = 4) schemes
+/// (`docs/ternary-findings.md`, "Published ternary / quaternary schemes").
 pub const PRESETS: &[Preset] = &[
     Preset {
         name: "chaikin",
@@ -191,6 +207,112 @@ pub const PRESETS: &[Preset] = &[
         a0: &["5/16", "10/16", "1/16"],
         a1: &["1/16", "10/16", "5/16"],
         more_rules: &[],
+        params: &[],
+        paper_params: &[],
+    },
+    Preset {
+        name: "ternary2",
+        title: "ternary 2-point interpolating (piecewise-linear, m = 3)",
+        source: "piecewise-linear interpolation at thirds; the ternary paper's Table 1 row 1 (Khan et al., Mathematics 2020, 8(5), 817; its dual scheme has the same numbers)",
+        a0: &["1", "0"],
+        a1: &["2/3", "1/3"],
+        more_rules: &[&["1/3", "2/3"]],
+        params: &[],
+        paper_params: &[],
+    },
+    Preset {
+        name: "ternary2-dual",
+        title: "ternary 2-point dual approximating (m = 3)",
+        source: "symbol (1+z)(1+z+z²)²/6; D_k = 3^-k like ternary2 (source to confirm, docs/ternary-findings.md)",
+        a0: &["5/6", "1/6"],
+        a1: &["1/2", "1/2"],
+        more_rules: &[&["1/6", "5/6"]],
+        params: &[],
+        paper_params: &[],
+    },
+    Preset {
+        name: "ternary3",
+        title: "ternary 3-point interpolating with outer weight a (m = 3)",
+        source: "symmetric ternary 3-point interpolating family a_0 = (a, 4/3 − 2a, a − 1/3), a_1 = (0, 1, 0), a_2 = a_0 reversed; the ternary paper's Table 1 row 2 ([30]) at a = 0.2778",
+        a0: &["a", "4/3 - 2a", "a - 1/3"],
+        a1: &["0", "1", "0"],
+        more_rules: &[&["a - 1/3", "4/3 - 2a", "a"]],
+        params: &[A_TERNARY3],
+        paper_params: &[(1, "a", "0.2778")],
+    },
+    Preset {
+        name: "ternary-bspline3",
+        title: "ternary cubic B-spline (member of the Hassan–Dodgson 3-point approximating family, m = 3)",
+        source: "Hassan, Dodgson, Ternary and three-point univariate subdivision schemes, 2003 (the cubic B-spline member; the family's parametrisation is not in the stored corpus)",
+        a0: &["10/27", "16/27", "1/27"],
+        a1: &["4/27", "19/27", "4/27"],
+        more_rules: &[&["1/27", "16/27", "10/27"]],
+        params: &[],
+        paper_params: &[],
+    },
+    Preset {
+        name: "hids4",
+        title: "Hassan–Ivrissimtzis–Dodgson–Sabin ternary 4-point interpolating, tension mu (m = 3)",
+        source: "Hassan, Ivrissimtzis, Dodgson, Sabin, An interpolating 4-point C² ternary stationary subdivision scheme, CAGD 19 (2002); the ternary paper's Table 1 row 4 ([6]) at mu = 1/12",
+        a0: &["0", "1", "0", "0"],
+        a1: &[
+            "-1/18 - mu/6",
+            "13/18 + mu/2",
+            "7/18 - mu/2",
+            "-1/18 + mu/6",
+        ],
+        more_rules: &[&[
+            "-1/18 + mu/6",
+            "7/18 - mu/2",
+            "13/18 + mu/2",
+            "-1/18 - mu/6",
+        ]],
+        params: &[MU_HIDS],
+        paper_params: &[(1, "mu", "1/12")],
+    },
+    Preset {
+        name: "dfh4-ternary",
+        title: "ternary 4-point approximating of the Dyn–Floater–Hormann family (cubic, m = 3)",
+        source: "cubic Lagrange weights at 1/6, 1/2, 5/6 (Dyn, Floater, Hormann 2004, the m = 3 member of the family of eq. 30); the ternary paper's Table 1 row 3 ([8])",
+        a0: &["-55/1296", "385/432", "77/432", "-35/1296"],
+        a1: &["-1/16", "9/16", "9/16", "-1/16"],
+        more_rules: &[&["-35/1296", "77/432", "385/432", "-55/1296"]],
+        params: &[],
+        paper_params: &[],
+    },
+    Preset {
+        name: "lian4-ternary",
+        title: "Lian's 3-ary 4-point interpolating (cubic Lagrange, m = 3)",
+        source: "Lian, On a-ary subdivision for curve design: I. 4-point and 6-point interpolatory schemes, AAM 2008 (a = 3; equal to hids4 at mu = 1/27; the identity is to confirm)",
+        a0: &["0", "1", "0", "0"],
+        a1: &["-5/81", "20/27", "10/27", "-4/81"],
+        more_rules: &[&["-4/81", "10/27", "20/27", "-5/81"]],
+        params: &[],
+        paper_params: &[],
+    },
+    Preset {
+        name: "dfh4-quaternary",
+        title: "quaternary 4-point approximating of the Dyn–Floater–Hormann family (cubic, m = 4)",
+        source: "cubic Lagrange weights at 1/8, 3/8, 5/8, 7/8 (Dyn, Floater, Hormann 2004, the m = 4 member)",
+        a0: &["-35/1024", "945/1024", "135/1024", "-21/1024"],
+        a1: &["-65/1024", "715/1024", "429/1024", "-55/1024"],
+        more_rules: &[
+            &["-55/1024", "429/1024", "715/1024", "-65/1024"],
+            &["-21/1024", "135/1024", "945/1024", "-35/1024"],
+        ],
+        params: &[],
+        paper_params: &[],
+    },
+    Preset {
+        name: "lian4-quaternary",
+        title: "Lian's 4-ary 4-point interpolating (cubic Lagrange, m = 4)",
+        source: "cubic Lagrange weights at 0, 1/4, 1/2, 3/4; Lian, AAM 2008 (a = 4; the identity is to confirm)",
+        a0: &["0", "1", "0", "0"],
+        a1: &["-7/128", "105/128", "35/128", "-5/128"],
+        more_rules: &[
+            &["-1/16", "9/16", "9/16", "-1/16"],
+            &["-5/128", "35/128", "105/128", "-7/128"],
+        ],
         params: &[],
         paper_params: &[],
     },

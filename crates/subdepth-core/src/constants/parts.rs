@@ -7,7 +7,7 @@
 //! mode's `FG` are recomputed from the merged values. See
 //! [`NormsJob::part`](crate::convolution::NormsJob::part) for how the tree is dealt out.
 
-use crate::convolution::{NormsError, better};
+use crate::convolution::{NormsError, better, better_arity};
 use crate::exact::Exact;
 
 use super::{Constants, ConstantsError, ConstantsJob, CurveConstant, Mode, SurfaceConstant, Which};
@@ -125,7 +125,13 @@ impl Constants {
         for p in parts {
             for c in p.curve {
                 fold_level(&mut curve, c.k0, c, |b, c| {
-                    if better(&c.d, c.residue, &b.d, b.residue) {
+                    // Ties go to the residue the unsplit walk of arity m meets first.
+                    let wins = if info.arity == 2 {
+                        better(&c.d, c.residue, &b.d, b.residue)
+                    } else {
+                        better_arity(&c.d, c.residue, &b.d, b.residue, info.arity)
+                    };
+                    if wins {
                         *b = c;
                     }
                 })?;
