@@ -35,6 +35,23 @@ pub fn short_decimal(x: f64) -> String {
     }
 }
 
+/// The largest arity the editor offers (the core takes any; the walk's cap on `K` falls
+/// with `m`, to 7 at `m = 8`).
+pub const MAX_ARITY: usize = 6;
+
+/// `2 (binary)`, `3 (ternary)`, …
+fn arity_name(m: usize) -> String {
+    let word = match m {
+        2 => "binary",
+        3 => "ternary",
+        4 => "quaternary",
+        5 => "quinary",
+        6 => "senary",
+        _ => "m-ary",
+    };
+    format!("{m} ({word})")
+}
+
 /// The width of one rule entry: its label (`a0[12]`) and a field wide enough for `-1/16 - 3w`.
 const RULE_BLOCK_WIDTH: f32 = 120.0;
 
@@ -54,8 +71,12 @@ impl CalcApp {
                 .width(170.0)
                 .show_ui(ui, |ui| {
                     for p in PRESETS {
+                        let text = match p.arity() {
+                            2 => p.name.to_string(),
+                            m => format!("{} (m = {m})", p.name),
+                        };
                         if ui
-                            .selectable_label(active.map(|a| a.name) == Some(p.name), p.name)
+                            .selectable_label(active.map(|a| a.name) == Some(p.name), text)
                             .on_hover_text(p.title)
                             .clicked()
                         {
@@ -112,6 +133,7 @@ impl CalcApp {
             });
         }
         self.params_ui(ui);
+        self.arity_ui(ui);
         self.rules_ui(ui);
     }
 
@@ -157,24 +179,45 @@ impl CalcApp {
         }
     }
 
+    /// The arity `m`: how many rules (2: binary, 3: ternary, …). A change loads the first
+    /// preset of that arity (or linear interpolation's `m` rules).
+    fn arity_ui(&mut self, ui: &mut egui::Ui) {
+        let m = self.settings.arity();
+        ui.horizontal(|ui| {
+            let label = symbol_label(ui, "m", "Arity m =", Topic::Rules);
+            let mut chosen = m;
+            let r = egui::ComboBox::from_id_salt("arity")
+                .selected_text(arity_name(m))
+                .width(130.0)
+                .show_ui(ui, |ui| {
+                    for a in 2..=MAX_ARITY {
+                        ui.selectable_value(&mut chosen, a, arity_name(a));
+                    }
+                })
+                .response
+                .labelled_by(label.id);
+            place("arity", r.rect);
+            if chosen != m {
+                self.settings.set_arity(chosen);
+            }
+        });
+    }
+
     fn rules_ui(&mut self, ui: &mut egui::Ui) {
-        for rule in 0..2 {
-            let name = if rule == 0 { "a0" } else { "a1" };
-            let what = if rule == 0 { "even rule" } else { "odd rule" };
+        let m = self.settings.arity();
+        for rule in 0..m {
+            let name = format!("a{rule}");
+            let what = match (m, rule) {
+                (2, 0) => "even rule".to_string(),
+                (2, _) => "odd rule".to_string(),
+                _ => format!("points {m}i + {rule}"),
+            };
             ui.horizontal(|ui| {
-                symbol_label(ui, &format!("a_{rule}"), name, Topic::Rules);
+                symbol_label(ui, &format!("a_{rule}"), &name, Topic::Rules);
                 ui.label(format!("({what})"));
             });
-            let errors = if rule == 0 {
-                self.errors.a0.clone()
-            } else {
-                self.errors.a1.clone()
-            };
-            let texts = if rule == 0 {
-                &mut self.settings.a0
-            } else {
-                &mut self.settings.a1
-            };
+            let errors = self.errors.rule(rule).to_vec();
+            let texts = self.settings.rule_mut(rule);
             // A grid of equal blocks (label and field), as many columns as fit the pane and
             // balanced over the rows (6 entries in 2 rows of 3, not 4 + 2); the + and − buttons
             // stay together after the last entry, or on a row of their own when there is no room.
@@ -265,22 +308,21 @@ impl CalcApp {
                 );
             place("pad", pad.rect);
             if pad.clicked() {
-                let n = self.settings.a0.len().max(self.settings.a1.len());
-                self.settings.a0.resize(n, "0".into());
-                self.settings.a1.resize(n, "0".into());
+                let n = self.settings.rules().iter().map(|r| r.len()).max().unwrap_or(1);
+                for e in 0..m {
+                    self.settings.rule_mut(e).resize(n, "0".into());
+                }
             }
         });
-        let entry_errors = self
-            .errors
-            .a0
-            .iter()
-            .chain(&self.errors.a1)
-            .any(Option::is_some);
+        let entry_errors = self.errors.entry_errors();
+        let holds = if m == 2 {
+            "Eq. (2) holds: Σ a0 = Σ a1 = 1.".to_string()
+        } else {
+            format!("Eq. (2) holds: every rule a0 … a{} sums to 1.", m - 1)
+        };
         let verdict = match &self.errors.rules {
             Some(e) => Some((e.as_str(), true)),
-            None if !entry_errors && self.errors.params.is_empty() => {
-                Some(("Eq. (2) holds: Σ a0 = Σ a1 = 1.", false))
-            }
+            None if !entry_errors && self.errors.params.is_empty() => Some((holds.as_str(), false)),
             None => None,
         };
         let r = message_slot(ui, 2, verdict);

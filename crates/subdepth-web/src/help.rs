@@ -44,7 +44,7 @@ impl Topic {
     pub fn text(self) -> &'static str {
         match self {
             Topic::Rules => {
-                "Eq. (1): the refined points are f^{k+1}_{2i} = Σ_j a0[j] f^k_{i+j} (even rule) and f^{k+1}_{2i+1} = Σ_j a1[j] f^k_{i+j} (odd rule). Eq. (2): each rule sums to 1."
+                "Eq. (1): the refined points are f^{k+1}_{2i} = Σ_j a0[j] f^k_{i+j} (even rule) and f^{k+1}_{2i+1} = Σ_j a1[j] f^k_{i+j} (odd rule). Eq. (2): each rule sums to 1. A scheme of arity m (ternary m = 3, quaternary m = 4, …) has m rules a0 … a(m−1): f^{k+1}_{m i + e} = Σ_j a_e[j] f^k_{i+j}; the walk then visits m^k residue classes per level."
             }
             Topic::Param => {
                 "A free parameter of the preset's rules (eqs. 31-32: the tension w). The slider explores the preset's range; the text is the exact value used."

@@ -232,16 +232,19 @@ impl Jobs {
         }
     }
 
-    /// Expected time of a constants walk to `k` for rules of length `len`
-    /// ([`expected_walk_time`]), calibrated by the last finished walk when it was long enough.
-    pub fn expected(&self, k: usize, len: usize) -> Duration {
+    /// Expected time of a constants walk to `k` of arity `m` for rules of length `len`
+    /// ([`expected_walk_time`], with `m^k` classes as [`binary_k`]), calibrated by the last
+    /// finished walk when it was long enough.
+    pub fn expected(&self, k: usize, m: usize, len: usize) -> Duration {
         let last = match (self.constants(), self.constants_request()) {
-            (Phase::Done(r, t), Some(_)) => {
-                Some((r.k0, r.scheme.a0.len().max(r.scheme.a1.len()), t))
-            }
+            (Phase::Done(r, t), Some(_)) => Some((
+                binary_k(r.k0, r.scheme.arity),
+                r.scheme.a0.len().max(r.scheme.a1.len()),
+                t,
+            )),
             _ => None,
         };
-        expected_walk_time(k, len, last)
+        expected_walk_time(binary_k(k, m), len, last)
     }
 }
 
@@ -262,6 +265,12 @@ pub const CALIBRATION_MAX_FACTOR: f64 = 8.0;
 /// The residue classes a constants walk to `k` visits: 2^(k+1) (each step of K doubles them).
 fn walk_classes(k: usize) -> f64 {
     2f64.powi(k.min(1000) as i32 + 1)
+}
+
+/// A walk of arity `m` to `k` as the `K` of a binary walk of as many classes
+/// (`m^k = 2^(k log₂ m)`), for [`expected_walk_time`].
+pub fn binary_k(k: usize, m: usize) -> usize {
+    (k as f64 * (m.max(2) as f64).log2()).round() as usize
 }
 
 /// Expected time of a constants walk to `k` for rules of length `len`: classes × entries ×

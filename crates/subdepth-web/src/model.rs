@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use subdepth_core::Mode;
-use subdepth_core::constants::MAX_K0;
+use subdepth_core::constants::{MAX_K0, max_k0};
 use subdepth_core::presets::{PRESETS, Preset, preset};
 use subdepth_core::request::{ConstantsRequest, ParamValue, SchemeSpec};
 use subdepth_core::request::{DepthRequest, PolygonInput};
@@ -106,6 +106,8 @@ pub struct Settings {
     pub a0: Vec<String>,
     /// The rule `a1`, one expression text per field.
     pub a1: Vec<String>,
+    /// The rules `a2 … a_{m−1}` of a scheme of arity `m > 2` (empty: a binary scheme).
+    pub more_rules: Vec<Vec<String>>,
     /// Parameter values as exact expression texts (`w = "3/40"`).
     pub params: BTreeMap<String, String>,
     /// Largest k0.
@@ -145,6 +147,7 @@ impl Default for Settings {
             preset: None,
             a0: Vec::new(),
             a1: Vec::new(),
+            more_rules: Vec::new(),
             params: BTreeMap::new(),
             k0: subdepth_core::request::DEFAULT_K0,
             mode: Mode::Sound,
@@ -167,9 +170,15 @@ impl Default for Settings {
 impl Settings {
     /// Replaces the rules and parameters with those of `p` (defaults).
     pub fn load_preset(&mut self, p: &Preset) {
+        self.k0 = self.k0.min(max_k0(p.arity()));
         self.preset = Some(p.name.to_string());
         self.a0 = p.a0.iter().map(|s| s.to_string()).collect();
         self.a1 = p.a1.iter().map(|s| s.to_string()).collect();
+        self.more_rules = p
+            .more_rules
+            .iter()
+            .map(|r| r.iter().map(|s| s.to_string()).collect())
+            .collect();
         self.params = p
             .params
             .iter()
@@ -184,7 +193,63 @@ impl Settings {
             .find(|p| Some(p.name) == self.preset.as_deref())?;
         let same =
             |a: &[&str], b: &[String]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y);
-        (same(p.a0, &self.a0) && same(p.a1, &self.a1)).then_some(p)
+        let rules = self.rules();
+        (p.arity() == rules.len() && p.rule_texts().iter().zip(&rules).all(|(a, b)| same(a, b)))
+            .then_some(p)
+    }
+
+    /// The arity `m`: the number of rules (2 for a binary scheme).
+    pub fn arity(&self) -> usize {
+        2 + self.more_rules.len()
+    }
+
+    /// Every rule, `[a0, a1, a2, …]`.
+    pub fn rules(&self) -> Vec<&[String]> {
+        let mut r = vec![self.a0.as_slice(), self.a1.as_slice()];
+        r.extend(self.more_rules.iter().map(Vec::as_slice));
+        r
+    }
+
+    /// The rule `a_e` (`e < arity`), to edit.
+    pub fn rule_mut(&mut self, e: usize) -> &mut Vec<String> {
+        match e {
+            0 => &mut self.a0,
+            1 => &mut self.a1,
+            _ => &mut self.more_rules[e - 2],
+        }
+    }
+
+    /// Switches to arity `m` (at least 2; nothing happens if it is the current one): loads
+    /// the first preset of that arity, or, without one, the `m`-ary piecewise-linear
+    /// interpolating rules `a_e = ((m − e)/m, e/m)` to edit.
+    pub fn set_arity(&mut self, m: usize) {
+        let m = m.max(2);
+        if m == self.arity() {
+            return;
+        }
+        let first = if m == 2 {
+            preset(DEFAULT_PRESET).ok()
+        } else {
+            PRESETS.iter().find(|p| p.arity() == m)
+        };
+        if let Some(p) = first {
+            self.load_preset(p);
+            return;
+        }
+        let rule = |e: usize| -> Vec<String> {
+            let w = |n: usize| match n {
+                0 => "0".to_string(),
+                n if n == m => "1".to_string(),
+                n => format!("{n}/{m}"),
+            };
+            vec![w(m - e), w(e)]
+        };
+        self.k0 = self.k0.min(max_k0(m));
+        self.preset = None;
+        self.params.clear();
+        self.a0 = rule(0);
+        self.a1 = rule(1);
+        self.more_rules = (2..m).map(rule).collect();
     }
 
     /// The scheme as the core's request spec: a preset with parameters if the rules are the
@@ -201,11 +266,18 @@ impl Settings {
                 params,
                 ..Default::default()
             },
-            None => SchemeSpec {
+            None if self.arity() == 2 => SchemeSpec {
                 scheme: None,
                 params,
                 a0: Some(self.a0.clone()),
                 a1: Some(self.a1.clone()),
+                pad: false,
+                ..Default::default()
+            },
+            None => SchemeSpec {
+                scheme: None,
+                params,
+                rules: Some(self.rules().iter().map(|r| r.to_vec()).collect()),
                 pad: false,
                 ..Default::default()
             },
@@ -259,9 +331,13 @@ impl Settings {
         match self.active_preset() {
             Some(p) => parts.push(("scheme".into(), p.name.into())),
             None => {
-                parts.push(("a0".into(), self.a0.join(";")));
-                parts.push(("a1".into(), self.a1.join(";")));
+                for (e, r) in self.rules().iter().enumerate() {
+                    parts.push((format!("a{e}"), r.join(";")));
+                }
             }
+        }
+        if self.arity() != 2 {
+            parts.push(("arity".into(), self.arity().to_string()));
         }
         for (k, v) in &self.params {
             parts.push((format!("p.{k}"), v.clone()));
@@ -322,10 +398,28 @@ impl Settings {
                 Err(e) => problems.push(e.to_string()),
             }
         } else if let (Some(a0), Some(a1)) = (get("a0"), get("a1")) {
+            let split = |r: String| -> Vec<String> {
+                r.split(';').map(|x| x.trim().to_string()).collect()
+            };
             s.preset = None;
             s.params.clear();
-            s.a0 = a0.split(';').map(|x| x.trim().to_string()).collect();
-            s.a1 = a1.split(';').map(|x| x.trim().to_string()).collect();
+            s.a0 = split(a0);
+            s.a1 = split(a1);
+            s.more_rules = (2..)
+                .map_while(|e| get(&format!("a{e}")))
+                .map(split)
+                .collect();
+        }
+        if let Some(m) = get("arity") {
+            match m.trim().parse::<usize>() {
+                Ok(m) if m == s.arity() => {}
+                Ok(m) => problems.push(format!(
+                    "arity={m}, but the link's scheme has {} rules (a0 … a{}); using its rules",
+                    s.arity(),
+                    s.arity() - 1
+                )),
+                Err(_) => problems.push(format!("arity '{m}' is not a whole number")),
+            }
         }
         for (k, v) in &pairs {
             if let Some(name) = k.strip_prefix("p.") {
@@ -340,8 +434,12 @@ impl Settings {
         }
         if let Some(k) = get("K") {
             match k.parse::<usize>() {
-                Ok(k) if (1..=PAGE_MAX_K0).contains(&k) => s.k0 = k,
-                _ => problems.push(format!("K must be 1..={PAGE_MAX_K0} (got '{k}')")),
+                Ok(k) if (1..=max_k0(s.arity())).contains(&k) => s.k0 = k,
+                _ => problems.push(format!(
+                    "K must be 1..={} for arity {} (got '{k}')",
+                    max_k0(s.arity()),
+                    s.arity()
+                )),
             }
         }
         match get("kind").as_deref() {
@@ -420,6 +518,41 @@ mod tests {
         let (t, problems) = Settings::from_fragment(&format!("#{f}"));
         assert!(problems.is_empty(), "{problems:?}");
         assert_eq!(t, s);
+    }
+
+    #[test]
+    fn arity_in_permalinks() {
+        // A ternary preset: its link names the arity, and loading it gives three rules.
+        let (s, problems) = Settings::from_fragment("scheme=ternary2&K=8");
+        assert!(problems.is_empty(), "{problems:?}");
+        assert_eq!(s.arity(), 3);
+        assert_eq!(s.rules()[2], ["1/3", "2/3"]);
+        assert!(s.to_fragment().contains("arity=3"), "{}", s.to_fragment());
+        let spec = s.scheme_spec();
+        assert_eq!(spec.scheme.as_deref(), Some("ternary2"));
+        // Typed quaternary rules survive the link, as `rules` in the request.
+        let mut t = Settings::default();
+        t.set_arity(5);
+        assert_eq!(t.arity(), 5);
+        assert_eq!(t.rules()[0], ["1", "0"]);
+        assert_eq!(t.rules()[3], ["2/5", "3/5"]);
+        t.rule_mut(4)[0] = "1/5 + 0*x".into();
+        let (u, problems) = Settings::from_fragment(&t.to_fragment());
+        assert!(problems.is_empty(), "{problems:?}");
+        assert_eq!(u.rules(), t.rules());
+        let rules = u.scheme_spec().rules.expect("hand-typed m-ary rules");
+        assert_eq!(rules.len(), 5);
+        assert!(u.scheme_spec().a0.is_none());
+        // An arity that does not match the rules is reported, and the rules win.
+        let (v, problems) = Settings::from_fragment("a0=1;0&a1=1/2;1/2&arity=3");
+        assert_eq!(v.arity(), 2);
+        assert!(problems[0].contains("arity=3"), "{problems:?}");
+        // K above the arity's cap is refused by name.
+        let (_, problems) = Settings::from_fragment("scheme=ternary2&K=14");
+        assert!(problems[0].contains("for arity 3"), "{problems:?}");
+        // Back to binary: the default preset.
+        t.set_arity(2);
+        assert_eq!((t.arity(), t.preset.as_deref()), (2, Some(DEFAULT_PRESET)));
     }
 
     #[test]

@@ -3,10 +3,11 @@
 //! error in a slot of its own.
 
 use subdepth_core::Mode;
-use subdepth_core::constants::MAX_K0;
+use subdepth_core::constants::{check_k0_for, max_k0};
 
 use crate::app::{CalcApp, seconds};
 use crate::help::{Topic, symbol_label};
+use crate::jobs::binary_k;
 use crate::model::{CONFIRM_K0, Kind};
 use crate::widgets::{mark_error, message_slot, place};
 
@@ -14,7 +15,8 @@ impl CalcApp {
     /// Asks for K = `k`: at once when cheap, after a confirmation when `k ≥ CONFIRM_K0`.
     pub(crate) fn ask_k(&mut self, k: usize) {
         self.k_text = k.to_string();
-        if k >= CONFIRM_K0 && k > self.settings.k0 && k <= MAX_K0 {
+        let m = self.settings.arity();
+        if binary_k(k, m) >= CONFIRM_K0 && k > self.settings.k0 && k <= max_k0(m) {
             self.k_pending = Some(k);
         } else {
             self.k_pending = None;
@@ -30,6 +32,8 @@ impl CalcApp {
             self.k_text_for = Some(self.settings.k0);
         }
         let mut k_error: Option<String> = None;
+        let m = self.settings.arity();
+        let cap = max_k0(m);
         ui.horizontal(|ui| {
             let label = symbol_label(ui, "K", "K (largest k0)", Topic::K);
             ui.label("(largest k0) =");
@@ -48,7 +52,7 @@ impl CalcApp {
                 )
                 .labelled_by(label.id);
             place("K", field.rect);
-            let plus = ui.add_enabled(self.settings.k0 < MAX_K0, egui::Button::new("+"));
+            let plus = ui.add_enabled(self.settings.k0 < cap, egui::Button::new("+"));
             plus.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, "K + 1"));
             place("K-plus", plus.rect);
             if plus.clicked() {
@@ -61,7 +65,7 @@ impl CalcApp {
             let typed = self.k_text.trim().parse::<usize>();
             match typed {
                 Ok(k) if k != self.settings.k0 && Some(k) != self.k_pending => {
-                    match subdepth_core::constants::check_k0(k) {
+                    match check_k0_for(k, m) {
                         Ok(()) if committed => self.ask_k(k),
                         Ok(()) => {}
                         Err(e) => {
@@ -75,7 +79,7 @@ impl CalcApp {
                 Err(_) if self.k_text.trim().is_empty() => {}
                 Err(_) => {
                     k_error = Some(format!(
-                        "K must be a whole number from 1 to {MAX_K0} (got '{}')",
+                        "K must be a whole number from 1 to {cap} (got '{}')",
                         self.k_text.trim()
                     ))
                 }
@@ -83,9 +87,9 @@ impl CalcApp {
             mark_error(ui, &field, k_error.is_some() || self.errors.k.is_some());
         });
         // One slot: the K error, or the confirmation of an expensive walk, or the cost.
-        let len = self.settings.a0.len().max(self.settings.a1.len());
+        let len = self.settings.rules().iter().map(|r| r.len()).max().unwrap_or(1);
         if let Some(k) = self.k_pending {
-            let t = self.jobs.expected(k, len);
+            let t = self.jobs.expected(k, m, len);
             ui.horizontal_wrapped(|ui| {
                 let ok = ui.button(format!("Compute K = {k}"));
                 place("K-confirm", ok.rect);
@@ -99,17 +103,30 @@ impl CalcApp {
                     self.k_text_for = None;
                 }
             });
-            let text = format!(
-                "K = {k} walks 2^{} residue classes: about {} here (each +1 doubles it). It can be cancelled.",
-                k + 1,
-                seconds(t)
-            );
+            let text = if m == 2 {
+                format!(
+                    "K = {k} walks 2^{} residue classes: about {} here (each +1 doubles it). It can be cancelled.",
+                    k + 1,
+                    seconds(t)
+                )
+            } else {
+                format!(
+                    "K = {k} walks about {m}^{k} residue classes: about {} here (each +1 multiplies it by {m}). It can be cancelled.",
+                    seconds(t)
+                )
+            };
             message_slot(ui, 2, Some((&text, false)));
         } else {
             let err = k_error.or(self.errors.k.clone());
-            let note = format!(
-                "Each +1 doubles the time; K ≥ {CONFIRM_K0} asks first. The core's cap is {MAX_K0}."
-            );
+            let note = if m == 2 {
+                format!(
+                    "Each +1 doubles the time; K ≥ {CONFIRM_K0} asks first. The core's cap is {cap}."
+                )
+            } else {
+                format!(
+                    "Arity {m}: each +1 multiplies the time by {m}; the core's cap is {cap} ({m}^K classes at most 2^22)."
+                )
+            };
             let r = message_slot(
                 ui,
                 2,

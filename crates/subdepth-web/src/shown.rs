@@ -55,10 +55,10 @@ impl CalcApp {
         };
         let mut field_errors = std::collections::BTreeMap::new();
         let e = &self.errors;
-        for (rule, v) in [("a0", &e.a0), ("a1", &e.a1)] {
-            for (i, m) in v.iter().enumerate() {
+        for r in 0..self.settings.arity() {
+            for (i, m) in e.rule(r).iter().enumerate() {
                 if let Some(m) = m {
-                    field_errors.insert(format!("{rule}[{i}]"), m.clone());
+                    field_errors.insert(format!("a{r}[{i}]"), m.clone());
                 }
             }
         }

@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use subdepth_core::constants::check_k0;
+use subdepth_core::constants::check_k0_for;
 use subdepth_core::expr::{Bindings, parse_expr, parse_value};
 use subdepth_core::presets::PresetError;
 use subdepth_core::request::DepthRequest;
@@ -20,6 +20,8 @@ pub struct FieldErrors {
     pub a0: Vec<Option<String>>,
     /// Per entry of `a1`, its error.
     pub a1: Vec<Option<String>>,
+    /// Per rule `a2 … a_{m−1}` (arity `m > 2`) and entry, its error.
+    pub more: Vec<Vec<Option<String>>>,
     /// Per parameter, its error.
     pub params: BTreeMap<String, String>,
     /// The rules as a whole (eq. 1 lengths, eq. 2 sums), when every entry parses.
@@ -37,7 +39,7 @@ pub struct FieldErrors {
 impl FieldErrors {
     /// Whether any field holds an error.
     pub fn any(&self) -> bool {
-        self.a0.iter().chain(&self.a1).any(Option::is_some)
+        self.entry_errors()
             || !self.params.is_empty()
             || self.rules.is_some()
             || self.beta.is_some()
@@ -47,9 +49,25 @@ impl FieldErrors {
 
     /// Whether the scheme fields (rules, parameters) hold an error.
     pub fn scheme(&self) -> bool {
-        self.a0.iter().chain(&self.a1).any(Option::is_some)
-            || !self.params.is_empty()
-            || self.rules.is_some()
+        self.entry_errors() || !self.params.is_empty() || self.rules.is_some()
+    }
+
+    /// The entries' errors of rule `a_e`.
+    pub fn rule(&self, e: usize) -> &[Option<String>] {
+        match e {
+            0 => &self.a0,
+            1 => &self.a1,
+            _ => self.more.get(e - 2).map_or(&[], Vec::as_slice),
+        }
+    }
+
+    /// Whether an entry of any rule does not parse.
+    pub fn entry_errors(&self) -> bool {
+        self.a0
+            .iter()
+            .chain(&self.a1)
+            .chain(self.more.iter().flatten())
+            .any(Option::is_some)
     }
 
     /// Checks every field of `s` with the core.
@@ -88,9 +106,15 @@ impl FieldErrors {
         };
         out.a0 = entries(Rule::Even, &s.a0);
         out.a1 = entries(Rule::Odd, &s.a1);
-        out.unequal = s.a0.len() != s.a1.len();
-        let entry_errors = out.a0.iter().chain(&out.a1).any(Option::is_some);
-        if !entry_errors && out.params.is_empty() {
+        out.more = s
+            .more_rules
+            .iter()
+            .enumerate()
+            .map(|(e, r)| entries(Rule::of(e + 2), r))
+            .collect();
+        let rules = s.rules();
+        out.unequal = rules.iter().any(|r| r.len() != rules[0].len());
+        if !out.entry_errors() && out.params.is_empty() {
             // The preset's own check when the rules are the preset's (its parameters), else
             // the typed rules'.
             let r = match s.active_preset() {
@@ -99,13 +123,20 @@ impl FieldErrors {
                     .resolve()
                     .map(|_| ())
                     .map_err(|e| e.to_string()),
-                None => Scheme::parse(&s.a0, &s.a1, &b, subdepth_core::Pad::Refuse)
+                None if s.arity() == 2 => {
+                    Scheme::parse(&s.a0, &s.a1, &b, subdepth_core::Pad::Refuse)
+                        .map(|_| ())
+                        .map_err(|e| e.to_string())
+                }
+                None => Scheme::parse_rule_texts(&rules, &b, subdepth_core::Pad::Refuse)
                     .map(|_| ())
                     .map_err(|e| e.to_string()),
             };
             out.rules = r.err();
         }
-        out.k = check_k0(s.k0).err().map(|e| e.to_string());
+        out.k = check_k0_for(s.k0, s.arity())
+            .err()
+            .map(|e| e.to_string());
         // β and ε: the depth request's own checks, on a trivial scheme so that only these
         // fields are judged.
         let d = s.depth_request(s.mode);
@@ -139,6 +170,31 @@ impl FieldErrors {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ternary_errors_name_their_rule() {
+        let mut s = Settings::default();
+        s.set_arity(3);
+        assert!(!FieldErrors::of(&s).any(), "{:?}", FieldErrors::of(&s));
+        s.rule_mut(2)[1] = "2/3 + v".into();
+        let e = FieldErrors::of(&s);
+        assert_eq!(
+            e.rule(2)[1].as_deref(),
+            Some("a2[1]: unknown name 'v' at column 7")
+        );
+        s.rule_mut(2)[1] = "1/3".into();
+        let e = FieldErrors::of(&s);
+        assert!(e.rules.as_deref().unwrap().contains("a2 sums to 2/3"), "{e:?}");
+        s.rule_mut(2)[1] = "2/3".into();
+        s.rule_mut(1).push("0".into());
+        let e = FieldErrors::of(&s);
+        assert!(e.unequal, "{e:?}");
+        assert!(e.rules.as_deref().unwrap().contains("a1 has 3"), "{e:?}");
+        // K: the ternary cap.
+        s.rule_mut(1).pop();
+        s.k0 = 14;
+        assert!(FieldErrors::of(&s).k.unwrap().contains("arity 3"));
+    }
 
     #[test]
     fn each_error_at_its_field() {
