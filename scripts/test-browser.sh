@@ -31,7 +31,7 @@ fi
 total_passed=0
 total_failed=0
 status=0
-for t in tests/browser/test.mjs tests/browser/worker.mjs tests/browser/explore.mjs; do
+for t in tests/browser/test.mjs tests/browser/worker.mjs tests/browser/explore.mjs tests/browser/arity.mjs; do
   echo "test-browser: $t"
   OUT="$(mktemp)"
   node "$t" "http://127.0.0.1:$PORT/" 2>&1 | tee "$OUT" || status=1

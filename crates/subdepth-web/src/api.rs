@@ -98,11 +98,30 @@ pub struct ShownState {
     pub sweep: Option<crate::sweep_panel::SweepShown>,
     /// The rate bracket shown with the constants table (the CLI's `constants` `rate` field).
     pub rate: Option<subdepth_core::rate::RateBracket>,
+    /// The subdivision view's last refinement (filled when `state()` is read), once the tab
+    /// was shown.
+    pub subdivision: Option<SubdivisionShown>,
+}
+
+/// What the subdivision view refined: the number of points of each level `0..=levels`
+/// (closed: `m^k n` for arity `m`), or why it could not.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SubdivisionShown {
+    /// Points per level, level 0 first.
+    pub points: Vec<usize>,
+    /// The refinement's error, if it failed.
+    pub error: Option<String>,
 }
 
 thread_local! {
     static SHOWN: RefCell<ShownState> = RefCell::new(ShownState { status: "idle", ..Default::default() });
     static PLACES: RefCell<BTreeMap<String, [f32; 4]>> = const { RefCell::new(BTreeMap::new()) };
+    static SUBDIVISION: RefCell<Option<SubdivisionShown>> = const { RefCell::new(None) };
+}
+
+/// Records what the subdivision view refined (see [`ShownState::subdivision`]).
+pub fn publish_subdivision(shown: SubdivisionShown) {
+    SUBDIVISION.with(|s| *s.borrow_mut() = Some(shown));
 }
 
 /// Records what the UI shows (called by the app whenever its tables change).
@@ -136,6 +155,7 @@ pub fn place(name: &str, rect: [f32; 4]) {
 pub fn state_json() -> String {
     let mut s = SHOWN.with(|s| s.borrow().clone());
     s.widgets = PLACES.with(|p| p.borrow().clone());
+    s.subdivision = SUBDIVISION.with(|p| p.borrow().clone());
     to_json(&s)
 }
 

@@ -191,7 +191,8 @@ impl CalcApp {
                 .width(130.0)
                 .show_ui(ui, |ui| {
                     for a in 2..=MAX_ARITY {
-                        ui.selectable_value(&mut chosen, a, arity_name(a));
+                        let r = ui.selectable_value(&mut chosen, a, arity_name(a));
+                        place(&format!("arity-{a}"), r.rect);
                     }
                 })
                 .response
@@ -308,7 +309,13 @@ impl CalcApp {
                 );
             place("pad", pad.rect);
             if pad.clicked() {
-                let n = self.settings.rules().iter().map(|r| r.len()).max().unwrap_or(1);
+                let n = self
+                    .settings
+                    .rules()
+                    .iter()
+                    .map(|r| r.len())
+                    .max()
+                    .unwrap_or(1);
                 for e in 0..m {
                     self.settings.rule_mut(e).resize(n, "0".into());
                 }

@@ -61,7 +61,12 @@ pub fn html(app: &CalcApp) -> String {
     let mut out = String::from("<h2>subdepth results</h2>");
     let mut notes = Vec::new();
     let e = app.field_errors();
-    for m in e.a0.iter().chain(&e.a1).chain(e.more.iter().flatten()).flatten() {
+    for m in
+        e.a0.iter()
+            .chain(&e.a1)
+            .chain(e.more.iter().flatten())
+            .flatten()
+    {
         notes.push(m.clone());
     }
     notes.extend(e.params.values().cloned());

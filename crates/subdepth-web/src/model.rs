@@ -398,9 +398,8 @@ impl Settings {
                 Err(e) => problems.push(e.to_string()),
             }
         } else if let (Some(a0), Some(a1)) = (get("a0"), get("a1")) {
-            let split = |r: String| -> Vec<String> {
-                r.split(';').map(|x| x.trim().to_string()).collect()
-            };
+            let split =
+                |r: String| -> Vec<String> { r.split(';').map(|x| x.trim().to_string()).collect() };
             s.preset = None;
             s.params.clear();
             s.a0 = split(a0);

@@ -87,7 +87,13 @@ impl CalcApp {
             mark_error(ui, &field, k_error.is_some() || self.errors.k.is_some());
         });
         // One slot: the K error, or the confirmation of an expensive walk, or the cost.
-        let len = self.settings.rules().iter().map(|r| r.len()).max().unwrap_or(1);
+        let len = self
+            .settings
+            .rules()
+            .iter()
+            .map(|r| r.len())
+            .max()
+            .unwrap_or(1);
         if let Some(k) = self.k_pending {
             let t = self.jobs.expected(k, m, len);
             ui.horizontal_wrapped(|ui| {
@@ -141,10 +147,14 @@ impl CalcApp {
         }
         ui.horizontal_wrapped(|ui| {
             symbol_label(ui, "Mode:", "Mode:", Topic::Sound);
-            ui.radio_value(&mut self.settings.mode, Mode::Sound, "sound")
+            let r = ui
+                .radio_value(&mut self.settings.mode, Mode::Sound, "sound")
                 .on_hover_text(Topic::Sound.text());
-            ui.radio_value(&mut self.settings.mode, Mode::Paper, "paper")
+            place("mode-sound", r.rect);
+            let r = ui
+                .radio_value(&mut self.settings.mode, Mode::Paper, "paper")
                 .on_hover_text(Topic::Paper.text());
+            place("mode-paper", r.rect);
         });
         ui.horizontal_wrapped(|ui| {
             ui.label("Kind:");

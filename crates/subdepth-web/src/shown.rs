@@ -115,6 +115,7 @@ impl CalcApp {
             widgets: Default::default(),
             explain,
             sweep: Some(sweep),
+            subdivision: None,
             rate,
         });
         self.published = Some(key);

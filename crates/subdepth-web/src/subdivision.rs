@@ -227,6 +227,16 @@ impl CalcApp {
         if self.sub.curve.as_ref().map(|c| &c.0) != Some(&key) {
             let pf: Vec<Vec<f64>> = pts.iter().map(|p| p.to_vec()).collect();
             let r = refine_curve(&spec, &pf, self.settings.closed, self.settings.levels);
+            crate::api::publish_subdivision(match &r {
+                Ok(v) => crate::api::SubdivisionShown {
+                    points: v.levels.iter().map(Vec::len).collect(),
+                    error: None,
+                },
+                Err(e) => crate::api::SubdivisionShown {
+                    points: Vec::new(),
+                    error: Some(e.clone()),
+                },
+            });
             self.sub.curve = Some((key, r));
         }
         let refined = self

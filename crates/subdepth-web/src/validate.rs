@@ -134,9 +134,7 @@ impl FieldErrors {
             };
             out.rules = r.err();
         }
-        out.k = check_k0_for(s.k0, s.arity())
-            .err()
-            .map(|e| e.to_string());
+        out.k = check_k0_for(s.k0, s.arity()).err().map(|e| e.to_string());
         // β and ε: the depth request's own checks, on a trivial scheme so that only these
         // fields are judged.
         let d = s.depth_request(s.mode);
@@ -184,7 +182,10 @@ mod tests {
         );
         s.rule_mut(2)[1] = "1/3".into();
         let e = FieldErrors::of(&s);
-        assert!(e.rules.as_deref().unwrap().contains("a2 sums to 2/3"), "{e:?}");
+        assert!(
+            e.rules.as_deref().unwrap().contains("a2 sums to 2/3"),
+            "{e:?}"
+        );
         s.rule_mut(2)[1] = "2/3".into();
         s.rule_mut(1).push("0".into());
         let e = FieldErrors::of(&s);
