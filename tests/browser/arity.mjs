@@ -88,6 +88,18 @@ await attempt("ternary subdivision view", async () => {
   await page.close();
 });
 
+await attempt("a large refinement goes to a worker", async () => {
+  // Quaternary, closed pentagon, 8 levels: 5 · 4^8 = 327 680 points at the deepest level,
+  // 436 905 in all, above the view's 20 000 per frame: refined in a worker.
+  const page = await open("scheme=dfh4-quaternary&K=4&tab=subdivision&levels=8");
+  const t0 = Date.now();
+  const s = await until(page, (s) => s.subdivision?.points?.length === 9, 60000, "the worker's refinement");
+  const want = [0, 1, 2, 3, 4, 5, 6, 7, 8].map((k) => 5 * 4 ** k);
+  check("the quaternary view at 8 levels, from the worker: 5 · 4^k points", JSON.stringify(s.subdivision.points) === JSON.stringify(want) && !s.subdivision.error, JSON.stringify(s.subdivision) + ` after ${Date.now() - t0} ms`);
+  await page.screenshot({ path: path.join(artifacts, "arity-large-refinement.png") });
+  await page.close();
+});
+
 await attempt("phone size", async () => {
   const phone = { width: 390, height: 844 };
   const page = await open("scheme=ternary3&K=5", phone);

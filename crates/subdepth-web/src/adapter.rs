@@ -22,7 +22,7 @@ pub fn depth_json(request: &str) -> String {
 }
 
 /// A curve refinement as the subdivision view draws it.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RefineView {
     /// The points of levels `0..=L`.
     pub levels: Vec<Vec<Vec<f64>>>,

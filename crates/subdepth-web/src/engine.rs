@@ -171,6 +171,15 @@ impl Engine {
         }
     }
 
+    /// An engine with at most `n` workers in the browser (natively, as [`Engine::new`]): for a
+    /// panel whose jobs are occasional, so that it does not start a whole pool.
+    pub fn with_lanes(n: usize) -> Self {
+        let mut e = Self::new();
+        let n = n.clamp(1, e.lanes.len().max(1));
+        e.lanes.truncate(n);
+        e
+    }
+
     /// An engine that computes on the calling thread only, `budget` per [`poll`](Self::poll).
     pub fn on_this_thread(budget: Duration) -> Self {
         Self::local_pool(1, budget)

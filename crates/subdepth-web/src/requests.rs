@@ -27,6 +27,8 @@ pub enum JobKind {
     Sweep,
     /// The rate bracket of a constants table ([`EngineRequest::Rate`]).
     Rate,
+    /// The subdivision view's refinement of a large polygon ([`EngineRequest::View`]).
+    View,
 }
 
 impl JobKind {
@@ -49,7 +51,8 @@ impl JobKind {
             | JobKind::Refine
             | JobKind::Verify
             | JobKind::Sweep
-            | JobKind::Rate => 0,
+            | JobKind::Rate
+            | JobKind::View => 0,
             JobKind::Depth(Mode::Sound) => 1,
             JobKind::Depth(Mode::Paper) => 2,
         };
@@ -59,7 +62,7 @@ impl JobKind {
     /// Whether this kind is interactive and short (refinement, verification): it runs before
     /// the walks that share its thread.
     pub fn is_quick(self) -> bool {
-        matches!(self, JobKind::Refine | JobKind::Verify)
+        matches!(self, JobKind::Refine | JobKind::Verify | JobKind::View)
     }
 }
 
@@ -116,6 +119,10 @@ pub enum EngineRequest {
     Depth(DepthRequest),
     /// A refinement: [`RefineOutput`].
     Refine(RefineRequest),
+    /// The subdivision view's refinement, as it draws it (points and the core's measurements
+    /// of every level): [`JobOutput::View`]. The view computes small ones itself and sends
+    /// those too large for one frame here.
+    View(RefineRequest),
     /// A verification: the JSON of `subdepth_core::verify::VerifyOutput`.
     Verify(VerifyRequest),
     /// A parameter sweep: [`crate::sweep_job::SweepOutput`], streamed sample by sample.
@@ -168,6 +175,7 @@ impl EngineRequest {
             EngineRequest::Verify(_) => JobKind::Verify,
             EngineRequest::Sweep(_) => JobKind::Sweep,
             EngineRequest::Rate(_) => JobKind::Rate,
+            EngineRequest::View(_) => JobKind::View,
             EngineRequest::Part(p) => p.walk.kind(),
             EngineRequest::DepthFrom(d) => JobKind::Depth(d.request.mode.unwrap_or_default()),
         }
@@ -190,6 +198,8 @@ pub enum JobOutput {
     Depth(Box<DepthReport>),
     /// A refinement.
     Refine(Box<RefineOutput>),
+    /// The subdivision view's refinement.
+    View(Box<crate::adapter::RefineView>),
     /// A verification, as its JSON text (`VerifyOutput` has no `Deserialize`).
     Verify(String),
     /// The constants of one part of a split walk ([`EngineRequest::Part`]), to be merged.
@@ -215,6 +225,14 @@ impl JobOutput {
         }
     }
 
+    /// The subdivision view's refinement, if this is one.
+    pub fn view(&self) -> Option<&crate::adapter::RefineView> {
+        match self {
+            JobOutput::View(r) => Some(r),
+            _ => None,
+        }
+    }
+
     /// The refinement, if this is one.
     pub fn refine(&self) -> Option<&RefineOutput> {
         match self {
@@ -230,6 +248,7 @@ impl JobOutput {
             JobOutput::Constants(r) => serde_json::to_string(r),
             JobOutput::Depth(r) => serde_json::to_string(r),
             JobOutput::Refine(r) => serde_json::to_string(r),
+            JobOutput::View(r) => serde_json::to_string(r),
             JobOutput::Verify(text) => return text.clone(),
             JobOutput::Part(c) => serde_json::to_string(c),
             JobOutput::Sweep(r) => serde_json::to_string(r),

@@ -7,6 +7,7 @@ use web_time::{Duration, Instant};
 
 use crate::adapter::{RefineView, SurfaceView, default_grid, refine_curve, refine_surface};
 use crate::app::CalcApp;
+use crate::engine::{Engine, EngineRequest, JobKind, JobState, RefineRequest};
 use crate::export::decimal;
 use crate::help::{Topic, symbol_label};
 use crate::model::{Kind, MAX_LEVELS};
@@ -45,6 +46,42 @@ pub struct SubdivisionState {
     pub edited: bool,
     curve: Option<(CurveKey, Result<RefineView, String>)>,
     surface: Option<(SurfaceKey, Result<SurfaceView, String>)>,
+    /// A refinement too large for one frame, computing in a worker: its key and size.
+    pending: Option<(CurveKey, usize)>,
+    /// The worker for those (started at the first large refinement).
+    engine: Option<Engine>,
+}
+
+/// A refinement of at most this many points (all levels) is computed in the frame that needs
+/// it, so dragging a point redraws at once; a larger one goes to a worker, and the view
+/// shows the last one until it is done (a closed pentagon at 8 levels: 2 555 points binary,
+/// 49 205 ternary, 436 905 quaternary).
+pub const FRAME_POINTS: usize = 20_000;
+
+/// The points of levels `0..=levels` of `n` control points refined by an `m`-ary scheme, at
+/// most (a closed polygon has exactly `n m^k` at level `k`; an open one fewer).
+pub fn refined_points(n: usize, m: usize, levels: usize) -> usize {
+    let mut level = n;
+    let mut total = n;
+    for _ in 0..levels {
+        level = level.saturating_mul(m);
+        total = total.saturating_add(level);
+    }
+    total
+}
+
+/// Tells `state()` what the view refined (points per level, or the error).
+fn publish(r: &Result<RefineView, String>) {
+    crate::api::publish_subdivision(match r {
+        Ok(v) => crate::api::SubdivisionShown {
+            points: v.levels.iter().map(Vec::len).collect(),
+            error: None,
+        },
+        Err(e) => crate::api::SubdivisionShown {
+            points: Vec::new(),
+            error: Some(e.clone()),
+        },
+    });
 }
 
 /// Rounds a coordinate to 3 decimals, so that the permalink stays short and exact.
@@ -224,27 +261,24 @@ impl CalcApp {
             self.settings.closed,
             self.settings.levels,
         );
-        if self.sub.curve.as_ref().map(|c| &c.0) != Some(&key) {
+        let size = refined_points(pts.len(), self.settings.arity(), self.settings.levels);
+        if self.sub.curve.as_ref().map(|c| &c.0) != Some(&key) && size > FRAME_POINTS {
+            self.refine_in_worker(ui.ctx(), &key, size);
+        } else if self.sub.curve.as_ref().map(|c| &c.0) != Some(&key) {
+            if let Some(e) = self.sub.engine.as_mut() {
+                e.cancel(JobKind::View);
+            }
+            self.sub.pending = None;
             let pf: Vec<Vec<f64>> = pts.iter().map(|p| p.to_vec()).collect();
             let r = refine_curve(&spec, &pf, self.settings.closed, self.settings.levels);
-            crate::api::publish_subdivision(match &r {
-                Ok(v) => crate::api::SubdivisionShown {
-                    points: v.levels.iter().map(Vec::len).collect(),
-                    error: None,
-                },
-                Err(e) => crate::api::SubdivisionShown {
-                    points: Vec::new(),
-                    error: Some(e.clone()),
-                },
-            });
+            publish(&r);
             self.sub.curve = Some((key, r));
         }
-        let refined = self
-            .sub
-            .curve
-            .as_ref()
-            .map(|c| c.1.clone())
-            .expect("just set");
+        // While a worker refines, the last refinement stays drawn (none yet: a note instead).
+        let refined = match self.sub.curve.as_ref() {
+            Some(c) => c.1.clone(),
+            None => Err(format!("Refining {size} points in a worker …")),
+        };
         let shown = self.sub.shown.unwrap_or(self.settings.levels);
         match &refined {
             Ok(v) => {
@@ -363,6 +397,12 @@ impl CalcApp {
                 None => {}
             }
         }
+        if let Some((_, n)) = &self.sub.pending {
+            let note = format!(
+                "Refining {n} points in a worker; the drawing is of the last refinement until it is done."
+            );
+            message_slot(ui, 1, Some((&note, false)));
+        }
         if let Ok(v) = &refined {
             if let Some(s) = &v.short {
                 message_slot(ui, 2, Some((&format!("Fewer levels drawn: {s}"), false)));
@@ -370,6 +410,41 @@ impl CalcApp {
             let m = v.measure.clone();
             self.measurements_ui(ui, &m);
         }
+    }
+
+    /// Sends the refinement `key` (of `size` points) to the view's worker, unless it is the one
+    /// computing, and takes the worker's result when it is done. A new key replaces (cancels)
+    /// the one computing, so dragging a point never queues refinements.
+    fn refine_in_worker(&mut self, ctx: &egui::Context, key: &CurveKey, size: usize) {
+        let engine = self.sub.engine.get_or_insert_with(|| Engine::with_lanes(1));
+        if self.sub.pending.as_ref().map(|p| &p.0) != Some(key) {
+            let (scheme, pts, closed, levels) = key.clone();
+            engine.restart(EngineRequest::View(RefineRequest {
+                scheme,
+                points: pts.iter().map(|p| p.to_vec()).collect(),
+                closed,
+                levels,
+            }));
+            self.sub.pending = Some((key.clone(), size));
+        }
+        if engine.poll() {
+            ctx.request_repaint();
+        }
+        let result = match engine.state(JobKind::View) {
+            JobState::Done(out) => out
+                .view()
+                .cloned()
+                .ok_or_else(|| "unexpected result".to_string()),
+            JobState::Failed(e) => Err(e.clone()),
+            _ => {
+                ctx.request_repaint_after(Duration::from_millis(100));
+                return;
+            }
+        };
+        publish(&result);
+        self.sub.curve = Some((key.clone(), result));
+        self.sub.pending = None;
+        ctx.request_repaint();
     }
 
     /// The first edit of the points switches "use this polygon's β" on (once: the user may

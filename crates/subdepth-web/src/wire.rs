@@ -79,6 +79,7 @@ pub fn refuse_command(command: &str, error: &str) -> Vec<Update> {
             JobKind::Depth(Default::default())
         }
         serde_json::Value::Object(m) if m.contains_key("refine") => JobKind::Refine,
+        serde_json::Value::Object(m) if m.contains_key("view") => JobKind::View,
         serde_json::Value::Object(m) if m.contains_key("verify") => JobKind::Verify,
         serde_json::Value::Object(m) if m.contains_key("sweep") => JobKind::Sweep,
         serde_json::Value::Object(m) if m.contains_key("rate") => JobKind::Rate,

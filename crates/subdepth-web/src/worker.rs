@@ -70,6 +70,13 @@ pub fn task(request: &EngineRequest) -> Result<Box<dyn Task>, String> {
                 refine(&r).map(|o| JobOutput::Refine(Box::new(o)))
             }))
         }
+        EngineRequest::View(r) => {
+            let r = r.clone();
+            Ok(OneShot::boxed(move || {
+                crate::adapter::refine_curve(&r.scheme, &r.points, r.closed, r.levels)
+                    .map(|v| JobOutput::View(Box::new(v)))
+            }))
+        }
         EngineRequest::Verify(r) => {
             let r = r.clone();
             Ok(OneShot::boxed(move || {

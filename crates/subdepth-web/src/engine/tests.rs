@@ -287,3 +287,49 @@ fn cancelling_the_constants_walk_stops_the_depth_table_waiting_for_it() {
         Some(&depth_request(d).run().unwrap())
     );
 }
+
+#[test]
+fn the_views_refinement_in_a_worker_is_the_one_it_computes_itself() {
+    // The subdivision view sends refinements too large for a frame to the engine: the result
+    // (through the worker's JSON both ways) is what the view computes in the frame.
+    let spec = SchemeSpec {
+        scheme: Some("dlm3".into()),
+        ..Default::default()
+    };
+    let points = vec![
+        vec![0.0, 0.0],
+        vec![1.0, 0.0],
+        vec![1.3, 0.8],
+        vec![0.5, 1.3],
+    ];
+    let req = crate::engine::RefineRequest {
+        scheme: spec.clone(),
+        points: points.clone(),
+        closed: true,
+        levels: 5,
+    };
+    let mut e = Engine::on_this_thread(Duration::from_millis(5));
+    e.submit(EngineRequest::View(req));
+    e.run_until_idle();
+    let got = e
+        .state(JobKind::View)
+        .done()
+        .unwrap()
+        .view()
+        .unwrap()
+        .clone();
+    let text = serde_json::to_string(&got).unwrap();
+    let back: crate::adapter::RefineView = serde_json::from_str(&text).unwrap();
+    let direct = crate::adapter::refine_curve(&spec, &points, true, 5).unwrap();
+    assert_eq!(back, direct);
+    assert_eq!(
+        direct.levels.iter().map(Vec::len).collect::<Vec<_>>(),
+        [4, 8, 16, 32, 64, 128]
+    );
+    // The size the view decides by: a closed polygon has n m^k points at level k.
+    assert_eq!(
+        crate::subdivision::refined_points(4, 2, 5),
+        4 + 8 + 16 + 32 + 64 + 128
+    );
+    assert_eq!(crate::subdivision::refined_points(5, 4, 8), 436_905);
+}
