@@ -162,9 +162,9 @@ impl NormsJob {
     /// use subdepth_core::convolution::NormsJob;
     /// use subdepth_core::{BigRational, Job};
     /// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
-    /// // The ternary 2-point interpolating scheme's difference mask, z²ã(z)/(1 + z + z²) with
-    /// // rules (1, 0), (2/3, 1/3), (1/3, 2/3): (1/3, 1/3, 1/3), and D_k = 3^-k.
-    /// let d = vec![q(1, 3), q(1, 3), q(1, 3)];
+    /// // The ternary 2-point interpolating scheme, rules (1, 0), (2/3, 1/3), (1/3, 2/3): its
+    /// // difference mask z²ã(z)/(1 + z + z²) is z³(1 + z + z²)/3, and D_k = 3^-k.
+    /// let d = vec![q(0, 1), q(0, 1), q(0, 1), q(1, 3), q(1, 3), q(1, 3)];
     /// let job = NormsJob::try_new_arity(&[d], 4, 3)?;
     /// assert_eq!(job.arity(), 3);
     /// let levels = job.finish();

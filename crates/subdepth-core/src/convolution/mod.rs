@@ -348,8 +348,8 @@ pub fn sup_norms(mask: &[BigRational], k_max: usize) -> Vec<BigRational> {
 /// use subdepth_core::convolution::sup_norms_arity;
 /// use num_rational::BigRational;
 /// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
-/// // The ternary 2-point interpolating scheme's difference mask: D_k = 3^-k.
-/// let d = sup_norms_arity(&[q(1, 3), q(1, 3), q(1, 3)], 3, 3);
+/// // The ternary 2-point interpolating scheme's difference mask z³(1 + z + z²)/3: D_k = 3^-k.
+/// let d = sup_norms_arity(&[q(0, 1), q(0, 1), q(0, 1), q(1, 3), q(1, 3), q(1, 3)], 3, 3);
 /// assert_eq!(d, vec![q(1, 3), q(1, 9), q(1, 27)]);
 /// ```
 ///
