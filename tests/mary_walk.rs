@@ -155,9 +155,10 @@ proptest! {
     }
 }
 
-/// Issue 12's check: the ternary 2-point interpolating scheme (rules (1, 0), (2/3, 1/3),
-/// (1/3, 2/3)) has D_k = 3^-k, here up to the ternary cap max_k0(3) = 13 with paired masks
-/// at the shallower levels; so does the dual 2-point approximating scheme.
+/// Issue 12's check: the ternary 2-point interpolating scheme (rules `(1, 0), (2/3, 1/3),
+/// (1/3, 2/3)`) has `D_k = 3^-k`, here up to the ternary cap `max_k0(3) = 13` (the residues of
+/// the first six levels checked against the reference); so does the dual 2-point approximating
+/// scheme.
 #[test]
 fn ternary_two_point_schemes_have_d_k_three_to_the_minus_k() {
     assert_eq!(max_k0(3), 13);
