@@ -7,6 +7,10 @@
 //! the walked masks as JSON (for `scripts/numpy_walk.py`) and stops; `--numpy FILE` reads that
 //! script's `scheme mode K seconds` lines into the last column; `--schemes a,b` keeps those presets.
 //! Median of `--reps` runs (default 5).
+//!
+//! `--mary` times the m-ary walk instead (issue 12): published ternary and quaternary schemes
+//! (sound masks from the slow reference's exact division), curve `D_k` alone and with the
+//! surface's `F_k` walked together, at the arity's cap `max_k0(m)` and one below.
 
 use std::collections::HashMap;
 use std::time::Instant;
@@ -94,6 +98,10 @@ fn main() {
                 .collect()
         })
         .unwrap_or_default();
+    if std::env::args().any(|a| a == "--mary") {
+        mary_table(reps);
+        return;
+    }
     let depth_only = std::env::args().any(|a| a == "--depth-only");
     let threads = subdepth_core::convolution::default_threads();
     if !depth_only {
@@ -209,5 +217,70 @@ fn depth_table(ks: &[usize], reps: usize) {
             time(&d) * 1e3,
             time(&fg) * 1e3
         );
+    }
+}
+
+/// Published m-ary schemes (rules as in `docs/ternary-findings.md`).
+const MARY: &[(&str, &str)] = &[
+    ("t-2point", "1, 0; 2/3, 1/3; 1/3, 2/3"),
+    (
+        "t-bspline3",
+        "10/27, 16/27, 1/27; 4/27, 19/27, 4/27; 1/27, 16/27, 10/27",
+    ),
+    (
+        "t-hids12",
+        "0, 1, 0, 0; -5/72, 55/72, 25/72, -1/24; -1/24, 25/72, 55/72, -5/72",
+    ),
+    (
+        "t-dfh4",
+        "-55/1296, 385/432, 77/432, -35/1296; -1/16, 9/16, 9/16, -1/16; -35/1296, 77/432, 385/432, -55/1296",
+    ),
+    (
+        "q-dfh4",
+        "-35/1024, 945/1024, 135/1024, -21/1024; -65/1024, 715/1024, 429/1024, -55/1024; \
+         -55/1024, 429/1024, 715/1024, -65/1024; -21/1024, 135/1024, 945/1024, -35/1024",
+    ),
+    (
+        "q-lian4",
+        "0, 1, 0, 0; -7/128, 105/128, 35/128, -5/128; -1/16, 9/16, 9/16, -1/16; -5/128, 35/128, 105/128, -7/128",
+    ),
+];
+
+fn mary_table(reps: usize) {
+    use subdepth_core::convolution::{NormsJob, max_k0};
+    use subdepth_tests::mary_reference::{MaryScheme, difference_mask, symbol};
+    let threads = subdepth_core::convolution::default_threads();
+    println!("m-ary walk (sound masks), wall time in ms (median of {reps}), {threads} thread(s)");
+    println!(
+        "{:<11} {:>2} {:>3} {:>10} {:>10} {:>16} {:>12}",
+        "scheme", "m", "K", "nodes", "curve", "curve+surface", "backend"
+    );
+    for (name, rules) in MARY {
+        let s = MaryScheme::parse(rules).expect("published rules");
+        let m = s.arity();
+        let (f, d) = (symbol(&s), difference_mask(&s).expect("divides"));
+        let cap = max_k0(m);
+        for k in [cap - 1, cap] {
+            let job = |masks: &[Vec<BigRational>]| {
+                NormsJob::try_new_arity(masks, k, m).expect("k within the cap")
+            };
+            let nodes = job(std::slice::from_ref(&d)).total_nodes();
+            let (tc, _) = best_of(reps, || job(std::slice::from_ref(&d)).finish());
+            let (tb, backend) = best_of(reps, || {
+                let mut j = job(&[f.clone(), d.clone()]);
+                while j.step(1 << 16) != subdepth_core::convolution::JobStatus::Done {}
+                j.backend()
+            });
+            println!(
+                "{:<11} {:>2} {:>3} {:>10} {:>10.1} {:>16.1} {:>12}",
+                name,
+                m,
+                k,
+                nodes,
+                tc * 1e3,
+                tb * 1e3,
+                backend.as_str()
+            );
+        }
     }
 }

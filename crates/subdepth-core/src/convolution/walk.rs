@@ -43,7 +43,7 @@ impl<T: Scalar> Walk<T> {
         let mut paths = vec![0; levels + 1];
         paths[0] = root_path;
         // m^{base+i} ≤ m^{k_max−1}: fits, since k_max ≤ max_levels(m) (m^{k_max} ≤ 2^62).
-        let first = (arity as u64).pow(base as u32);
+        let first = (arity as u64).saturating_pow(base as u32);
         let place = (0..levels)
             .scan(first, |p, _| {
                 let here = *p;
@@ -209,10 +209,8 @@ pub(crate) fn split_level(k_max: usize, arity: usize) -> usize {
 
 /// Which share of the tree of classes a walk covers: part `index` of `count` (see
 /// [`NormsJob::part`]). Part 0 owns the levels `1..=split` (the top of the tree, which every
-/// part walks to find its subtrees); the `2^split` subtrees below are dealt out in contiguous
-/// ranges in depth-first order.
-///
-/// Its `range` takes the number of subtrees, `m^split`.
+/// part walks to find its subtrees); the `m^split` subtrees below (`2^split` for `m = 2`) are
+/// dealt out in contiguous ranges in depth-first order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Share {
     pub(crate) index: usize,
