@@ -203,3 +203,33 @@ fn m_ary_presets_equal_the_reference() {
     }
     assert!(seen >= 7, "the ternary and quaternary presets ({seen})");
 }
+
+/// The ternary paper's tables reproduce cell by cell: Table 1 20/20 (paper mode), Table 2 35/35
+/// and the printed part of Table 3 21/21 (one fitted X = γβ per table, round-to-nearest), the
+/// counts docs/ternary-findings.md measured with the slow reference; the ceiling rule does
+/// worse (33/35 at best, 18/21 at best).
+#[test]
+fn ternary_tables_reproduce_cell_by_cell() {
+    use subdepth_core::depth::Rounding;
+    let r = subdepth_core::reproduce::reproduce_ternary(None);
+    let counts: Vec<(u32, usize, usize)> =
+        r.iter().map(|t| (t.table, t.matched, t.cells)).collect();
+    assert_eq!(counts, [(1, 20, 20), (2, 35, 35), (3, 21, 21)]);
+    assert_eq!(r[2].complete, Some(false));
+    for t in &r[1..] {
+        assert_eq!(t.rule, Some(Rounding::Nearest));
+        let ceiling = t.fits.iter().find(|f| f.rule == Rounding::Ceiling).unwrap();
+        assert!(ceiling.matched < t.cells, "table {}", t.table);
+    }
+    // Table 2's fitted X lies in the interval the findings give, [0.01486, 0.01650].
+    let x = r[1].beta.as_ref().unwrap().value();
+    assert!((0.01486..=0.01650).contains(&x), "{x}");
+    // Table 2's scheme interpolates piecewise-linearly (γ = 0): its sound depth is 0.
+    let sound = r[1].sound.as_ref().unwrap();
+    assert!(
+        sound
+            .rows
+            .iter()
+            .all(|row| row.steps.iter().all(|s| *s == Some(0)))
+    );
+}

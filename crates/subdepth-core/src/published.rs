@@ -1,5 +1,8 @@
 //! The paper's Tables 1-12 exactly as printed, read from the data files in `tables/` of this crate
-//! (one source of truth for the tests and for `subdepth reproduce`).
+//! (one source of truth for the tests and for `subdepth reproduce`), and the ternary paper's
+//! tables (Khan, Mustafa, Shahzad, Baleanu, Al-Qurashi, *Mathematics* 2020, 8(5), 817) as far as
+//! its available copy goes, from `tables/ternary/` ([`ternary_tables`]; which cells exist and
+//! how their schemes were identified: `docs/ternary-findings.md`).
 
 use serde::Deserialize;
 
@@ -17,15 +20,25 @@ pub enum TableKind {
     SurfaceDepth,
 }
 
-/// One row of a constants table (Table 1 or 7).
+/// One row of a constants table (Table 1 or 7, or the ternary paper's Table 1).
 #[derive(Clone, Debug, PartialEq, Eq, Deserialize)]
 pub struct ConstantsRow {
-    /// The preset the row is about.
+    /// The preset the row is about (the ternary tables: a name for the row's scheme).
     pub scheme: String,
     /// The row label as printed.
     pub label: String,
     /// The printed values for k0 = 1..5, as text.
     pub values: Vec<String>,
+    /// The ternary tables: whether a scheme matching every printed cell was found (the paper's
+    /// masks are not in its available copy).
+    #[serde(default)]
+    pub identified: Option<bool>,
+    /// The ternary tables: the identified scheme's rules, `"a0; a1; a2"`.
+    #[serde(default)]
+    pub rules: Option<String>,
+    /// The ternary tables: how the row was identified.
+    #[serde(default)]
+    pub note: Option<String>,
 }
 
 /// One row of a published depth table (Tables 2-6, 8-12).
@@ -40,6 +53,15 @@ pub struct PublishedDepthRow {
 /// A published table.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 pub struct PublishedTable {
+    /// Which paper: absent for the seed paper, `"ternary"` for the ternary paper.
+    #[serde(default)]
+    pub paper: Option<String>,
+    /// The arity of the table's schemes (absent: 2).
+    #[serde(default)]
+    pub arity: Option<usize>,
+    /// `false` when the available copy holds only part of the table (the ternary Table 3).
+    #[serde(default)]
+    pub complete: Option<bool>,
     /// Its number in the paper (1-12).
     pub table: u32,
     /// What it holds.
@@ -118,4 +140,26 @@ pub fn tables() -> Vec<PublishedTable> {
 /// Table `n` (1-12).
 pub fn table(n: u32) -> Option<PublishedTable> {
     tables().into_iter().find(|t| t.table == n)
+}
+
+const TERNARY_SOURCES: [&str; 3] = [
+    include_str!("../tables/ternary/table01.toml"),
+    include_str!("../tables/ternary/table02.toml"),
+    include_str!("../tables/ternary/table03.toml"),
+];
+
+/// The ternary paper's tables that its available copy holds, in order: Table 1 (curve
+/// constants, 20 cells), Table 2 (depth, 35 cells), Table 3 (depth, the 21 cells of its first
+/// three rows; `complete = false`).
+///
+/// ```
+/// let t = subdepth_core::published::ternary_tables();
+/// assert_eq!(t.iter().map(|t| t.cells()).collect::<Vec<_>>(), [20, 35, 21]);
+/// assert!(t.iter().all(|t| t.paper.as_deref() == Some("ternary") && t.arity == Some(3)));
+/// ```
+pub fn ternary_tables() -> Vec<PublishedTable> {
+    TERNARY_SOURCES
+        .iter()
+        .map(|s| toml::from_str(s).expect("the ternary table data files parse"))
+        .collect()
 }

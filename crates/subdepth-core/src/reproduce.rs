@@ -11,6 +11,10 @@
 //!   intervals finds the stretch covered by the most of them, and the simplest fraction
 //!   (Stern–Brocot) inside it is taken as β (curves: β with `P = γβ`; surfaces: ψ itself). The
 //!   cells are then recomputed **exactly** with that β and counted.
+//! - The ternary paper's tables ([`reproduce_ternary`], the `ternary` submodule): Table 1 in
+//!   paper mode (the as-written interleaving of the m-ary eq. 3), a cell agreeing within one
+//!   unit of its last printed digit; Tables 2-3 with one fitted constant `X = γβ` per table
+//!   (its γ is not readable), round-to-nearest, `k` in blocks of `k0` steps.
 //! - Per depth table, the sound-mode depths (refinement steps) for the same inputs: the fitted
 //!   β of the nearest rule (surfaces: `β1 = β2 = β3 = ψ/(η + τ + ξ)`, the β for which the paper's
 //!   ψ is the fitted one).
@@ -26,6 +30,9 @@ use crate::expr::parse_value;
 use crate::presets::preset;
 use crate::published::{PublishedTable, TableKind, tables};
 use crate::scheme::Scheme;
+
+mod ternary;
+pub use ternary::reproduce_ternary;
 
 /// The largest k0 any table has.
 const K_MAX: usize = 5;
@@ -120,6 +127,13 @@ pub struct SoundRow {
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct TableReport {
+    /// Which paper: absent for the seed paper, `"ternary"` for the ternary paper
+    /// ([`reproduce_ternary`]).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub paper: Option<String>,
+    /// `false` when the available copy holds only part of the table (absent otherwise).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub complete: Option<bool>,
     /// Its number (1-12).
     pub table: u32,
     /// The caption as printed.
@@ -179,6 +193,8 @@ fn check_constants(t: &PublishedTable) -> TableReport {
         .map(|r| r.matched.iter().filter(|m| **m).count())
         .sum();
     TableReport {
+        paper: None,
+        complete: None,
         table: t.table,
         caption: t.caption.clone(),
         cells: t.cells(),
@@ -414,6 +430,8 @@ fn check_depth(t: &PublishedTable) -> TableReport {
         .expect("two fits");
     let sound = sound_for(&inp, &fits[0].beta.0);
     TableReport {
+        paper: None,
+        complete: None,
         table: t.table,
         caption: t.caption.clone(),
         cells,
