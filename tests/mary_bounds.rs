@@ -201,3 +201,55 @@ fn depth_of_arity_3_is_sound_only() {
         assert_eq!(row.cells[0].steps(), rep.depths[0].steps);
     }
 }
+
+/// The sound surface factor for arity m (the m-ary form of the bound in `bounds`): one
+/// tensor-product refinement of a random grid moves the piecewise-bilinear surface by at most
+/// `c(β1, β2)` with `β1`, `β2` the grid's largest differences along each direction (`P_0 = 1`).
+#[test]
+fn sound_surface_factor_bounds_one_m_ary_tensor_refinement() {
+    use subdepth_core::bounds::sound_surface_factor;
+    use subdepth_tests::mary_reference::refine_grid_open;
+    let vals = [
+        3i64, -1, 4, 1, -5, 9, 2, -6, 5, 3, -5, 8, 9, -7, 9, 3, 2, -3, 8, 4, 6, -2, 6, 4,
+    ];
+    for name in [
+        "hids4",
+        "dfh4-ternary",
+        "ternary-bspline3",
+        "ternary3",
+        "dfh4-quaternary",
+    ] {
+        let s = Scheme::preset(name).unwrap();
+        let m = MaryScheme::new(s.rules().to_vec()).unwrap();
+        let ar = s.arity();
+        let (rows, cols) = (6, 7);
+        let p: Vec<Vec<BigRational>> = (0..rows)
+            .map(|a| {
+                (0..cols)
+                    .map(|b| r(vals[(a * 5 + b * 3) % vals.len()] * (1 + a as i64), 1))
+                    .collect()
+            })
+            .collect();
+        let b_rows = p.iter().map(|row| max_difference(row)).max().unwrap();
+        let b_cols = (0..cols)
+            .map(|b| max_difference(&p.iter().map(|row| row[b].clone()).collect::<Vec<_>>()))
+            .max()
+            .unwrap();
+        let fine = refine_grid_open(&m, &p);
+        let mut sup = BigRational::zero();
+        for (aa, row) in fine.iter().enumerate() {
+            for (bb, x) in row.iter().enumerate() {
+                let (a, e1, b, e2) = (aa / ar, aa % ar, bb / ar, bb % ar);
+                let (u, v) = (r(e1 as i64, ar as i64), r(e2 as i64, ar as i64));
+                let one = BigRational::one();
+                let bil = (&one - &u) * (&one - &v) * &p[a][b]
+                    + (&one - &u) * &v * &p[a][b + 1]
+                    + &u * (&one - &v) * &p[a + 1][b]
+                    + &u * &v * &p[a + 1][b + 1];
+                sup = sup.max((x - bil).abs());
+            }
+        }
+        let c = sound_surface_factor(&s, &b_cols, &b_rows);
+        assert!(sup <= c, "{name}: {sup} > {c}");
+    }
+}

@@ -17,7 +17,7 @@ use subdepth_core::constants::{ConstantsJob, Which, curve_constants, surface_con
 use subdepth_core::difference::{
     difference_by_division, difference_rule_vecs, eq4_mask, eq7_d_mask, eq7_f_mask,
 };
-use subdepth_core::presets::PRESETS;
+use subdepth_core::presets::MARY_PRESETS;
 use subdepth_core::{Job, Mode, Pad, Scheme};
 use subdepth_tests::mary_reference::{
     MaryScheme, difference_mask, difference_rules, paper_d, paper_mask, shared_reference, sound_d,
@@ -177,7 +177,7 @@ fn bad_arity_input_is_refused_naming_the_rule() {
 #[test]
 fn m_ary_presets_equal_the_reference() {
     let mut seen = 0;
-    for p in PRESETS.iter().filter(|p| p.arity() > 2) {
+    for p in MARY_PRESETS {
         seen += 1;
         let s = p.scheme::<&str>(&[]).unwrap();
         assert_eq!(s.arity(), p.arity(), "{}", p.name);

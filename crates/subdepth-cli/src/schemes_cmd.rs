@@ -3,12 +3,11 @@
 //! the JSON has `"arity"` and `"rules"` for every preset).
 
 use crate::args::SchemesArgs;
-use subdepth_core::presets::PRESETS;
+use subdepth_core::presets::all_presets;
 
 pub(crate) fn run(a: &SchemesArgs) -> Result<(), String> {
     if a.json {
-        let list: Vec<serde_json::Value> = PRESETS
-            .iter()
+        let list: Vec<serde_json::Value> = all_presets()
             .map(|p| {
                 serde_json::json!({
                     "name": p.name,
@@ -30,7 +29,7 @@ pub(crate) fn run(a: &SchemesArgs) -> Result<(), String> {
         );
         return Ok(());
     }
-    for p in PRESETS {
+    for p in all_presets() {
         println!("{:<10} {}", p.name, p.title);
         println!("{:<10} source: {}", "", p.source);
         if p.arity() > 2 {

@@ -270,13 +270,13 @@ pub fn difference_by_division(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::presets::PRESETS;
+    use crate::presets::all_presets;
 
     /// For every preset (binary and m-ary), the division gives the eq-3 mask, and for binary
     /// presets the m-ary construction equals the binary eq. (3)/(4)/(7) formulas.
     #[test]
     fn division_equals_the_rules_for_every_preset() {
-        for p in PRESETS {
+        for p in all_presets() {
             let s = p.scheme::<&str>(&[]).expect("preset");
             assert_eq!(
                 difference_by_division(s.rules()).expect("divides"),

@@ -109,9 +109,8 @@ const MU_HIDS: ParamSpec = ParamSpec {
     range: ("0", "1/9"),
 };
 
-/// Every preset, in the order they are listed: the binary ones (the seed paper's eqs. 28-32 and
-/// classics), then the published ternary (m = 3) and quaternary (m = 4) schemes
-/// (`docs/ternary-findings.md`, "Published ternary / quaternary schemes").
+/// Every binary preset, in the order they are listed: the seed paper's eqs. (28)-(32) and the
+/// classics. The presets of arity `m > 2` are [`MARY_PRESETS`]; [`all_presets`] lists both.
 pub const PRESETS: &[Preset] = &[
     Preset {
         name: "chaikin",
@@ -210,6 +209,13 @@ pub const PRESETS: &[Preset] = &[
         params: &[],
         paper_params: &[],
     },
+];
+
+/// The published schemes of arity `m > 2` (ternary, quaternary), in the order they are listed
+/// (`docs/ternary-findings.md`, "Published ternary / quaternary schemes"). They are kept apart
+/// from [`PRESETS`] (the binary presets, whose list is a contract of the binary tools); every
+/// lookup by name ([`preset`], [`all_presets`]) sees both.
+pub const MARY_PRESETS: &[Preset] = &[
     Preset {
         name: "ternary2",
         title: "ternary 2-point interpolating (piecewise-linear, m = 3)",
@@ -318,18 +324,24 @@ pub const PRESETS: &[Preset] = &[
     },
 ];
 
-/// Looks a preset up by its stable name.
+/// Every preset: [`PRESETS`] (binary), then [`MARY_PRESETS`] (arity `m > 2`).
+///
+/// ```
+/// use subdepth_core::presets::all_presets;
+/// let ternary: Vec<&str> = all_presets().filter(|p| p.arity() == 3).map(|p| p.name).collect();
+/// assert!(ternary.contains(&"hids4"));
+/// ```
+pub fn all_presets() -> impl Iterator<Item = &'static Preset> {
+    PRESETS.iter().chain(MARY_PRESETS)
+}
+
+/// Looks a preset up by its stable name (binary or of arity `m > 2`).
 pub fn preset(name: &str) -> Result<&'static Preset, PresetError> {
-    PRESETS
-        .iter()
+    all_presets()
         .find(|p| p.name == name)
         .ok_or_else(|| PresetError::Unknown {
             name: name.to_string(),
-            known: PRESETS
-                .iter()
-                .map(|p| p.name)
-                .collect::<Vec<_>>()
-                .join(", "),
+            known: all_presets().map(|p| p.name).collect::<Vec<_>>().join(", "),
         })
 }
 
@@ -441,7 +453,7 @@ mod tests {
     /// value the paper's tables used (so the page's slider reaches them).
     #[test]
     fn ranges_hold_the_default_and_the_papers_values() {
-        for p in PRESETS {
+        for p in all_presets() {
             for q in p.params {
                 let lo = parse_value(q.range.0).expect("range low parses");
                 let hi = parse_value(q.range.1).expect("range high parses");
