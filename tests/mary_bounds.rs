@@ -185,7 +185,10 @@ fn depth_of_arity_3_is_sound_only() {
         ))
         .unwrap()
     };
-    let paper = req("paper").run().err().expect("refused").to_string();
+    let paper = match req("paper").run() {
+        Ok(_) => panic!("paper-mode depth of arity 3 must be refused"),
+        Err(e) => e.to_string(),
+    };
     assert!(
         paper.starts_with("paper-mode depth is not available for arity 3"),
         "{paper}"
