@@ -11,6 +11,10 @@
 //! `C` is 0): then `Δf^k_J = Σ_q |C_{r + 2^k q}| = D_k` while `‖Δf^0‖∞ = 1`, so the polygon
 //! attains the sound `D_k = ‖S^k‖∞` exactly.
 //!
+//! For a scheme of arity `m` the same holds with `2` replaced by `m`:
+//! `Δf^k_J = Σ_n C_{J + off − m^k n} Δf^0_n` with `off = t m (m^k − 1)/(m − 1)`, residues mod
+//! `m^k` (`docs/ternary-findings.md`, *Worst case*).
+//!
 //! The polygon is closed, in `R^1`: its period `P = 2L` (`L` = length of the class) is long
 //! enough for the class's window not to wrap onto itself, and the differences outside the window
 //! are `∓1` or `0` so that they sum to zero over the period (a closed polygon's must).
@@ -45,14 +49,14 @@ pub const MAX_WORST_K0: usize = 16;
 pub struct WorstSequence {
     /// `k`.
     pub k0: usize,
-    /// The worst residue class `r mod 2^k` of the k-fold mask (eq. 15).
+    /// The worst residue class `r mod m^k` of the k-fold mask (eq. 15; `m = 2` binary).
     pub residue: u64,
-    /// The level-`k` index `J` (mod `period · 2^k`) where `|(S^k u)_J|` equals the norm.
+    /// The level-`k` index `J` (mod `period · m^k`) where `|(S^k u)_J|` equals the norm.
     pub index: usize,
     /// The values `u_0..u_{P−1}` (one period).
     #[cfg_attr(feature = "serde", serde(serialize_with = "exact_list"))]
     pub values: Vec<BigRational>,
-    /// The norm `Σ_q |C_{r + 2^k q}|` attained.
+    /// The norm `Σ_q |C_{r + m^k q}|` attained.
     #[cfg_attr(feature = "serde", serde(serialize_with = "exact_one"))]
     pub norm: BigRational,
 }
@@ -77,24 +81,103 @@ fn sign(x: &BigRational) -> BigRational {
     }
 }
 
-fn worst_residue(mask: &[BigRational], k0: usize) -> (u64, BigRational) {
-    let levels = NormsJob::new(&[mask.to_vec()], k0).finish();
-    let l = levels.last().expect("k0 ≥ 1");
-    (l.argmax[0], l.sup[0].clone())
+/// The worst residue class `r mod m^{k0}` of the k0-fold mask (eq. 15), its norm
+/// `Σ_q |C_{r + m^{k0} q}|` and its coefficients `C_{r + m^{k0} q}`, `q = 0, 1, …`.
+fn worst_class(mask: &[BigRational], m: usize, k0: usize) -> (u64, BigRational, Vec<BigRational>) {
+    if m == 2 {
+        let levels = NormsJob::new(&[mask.to_vec()], k0).finish();
+        let l = levels.last().expect("k0 ≥ 1");
+        let r = l.argmax[0];
+        return (r, l.sup[0].clone(), class_coefficients(mask, k0, r));
+    }
+    mary_worst_class(mask, m, k0)
 }
 
-/// The worst sequence for the k0-fold operator `(S^{k0} u)_J = Σ_n C_{J + 2t(2^{k0}−1) − 2^{k0} n} u_n`
-/// of an eq-7 mask (length `2(t+1)`), with period at least `min_period`; with `balance`, the
-/// values outside the window make the period sum to 0 (needed for differences of a closed polygon).
-fn worst_sequence(mask: &[BigRational], t: usize, k0: usize, balance: bool) -> WorstSequence {
-    let (r, norm) = worst_residue(mask, k0);
-    let c = class_coefficients(mask, k0, r);
+/// [`worst_class`] for arity `m > 2`: the k0-fold mask `C(z) = Π_{i<k0} d(z^{m^i})` (eq. 10 for
+/// arity `m`) by full products on integers over the common denominator (`m^{k0} ≤ 2^16` here,
+/// [`max_worst_k0`]), then the class sums; the first residue attaining the largest sum.
+fn mary_worst_class(
+    mask: &[BigRational],
+    m: usize,
+    k0: usize,
+) -> (u64, BigRational, Vec<BigRational>) {
+    use num_bigint::BigInt;
+    use num_integer::Integer;
+    let den = mask.iter().fold(BigInt::one(), |l, x| l.lcm(x.denom()));
+    let ints: Vec<BigInt> = mask
+        .iter()
+        .map(|x| x.numer() * (&den / x.denom()))
+        .collect();
+    let mut c = vec![BigInt::one()];
+    let mut stride = 1usize;
+    for _ in 0..k0 {
+        let mut out = vec![BigInt::zero(); c.len() + (ints.len() - 1) * stride];
+        for (i, ci) in c.iter().enumerate().filter(|(_, x)| !x.is_zero()) {
+            for (n, dn) in ints.iter().enumerate().filter(|(_, x)| !x.is_zero()) {
+                out[i + n * stride] += ci * dn;
+            }
+        }
+        c = out;
+        stride *= m;
+    }
+    let big = stride;
+    let mut sums = vec![BigInt::zero(); big];
+    for (i, ci) in c.iter().enumerate() {
+        sums[i % big] += ci.abs();
+    }
+    let mut r = 0;
+    for (i, x) in sums.iter().enumerate() {
+        if *x > sums[r] {
+            r = i;
+        }
+    }
+    let scale = num_traits::pow(den, k0);
+    let class = c
+        .iter()
+        .skip(r)
+        .step_by(big)
+        .map(|x| BigRational::new(x.clone(), scale.clone()))
+        .collect();
+    (r as u64, BigRational::new(sums[r].clone(), scale), class)
+}
+
+/// The largest `k0` for which worst-case inputs of a scheme of arity `m ≥ 2` are built: the
+/// largest `k` with `m^k ≤ 2^16` (binary: [`MAX_WORST_K0`] = 16; ternary 10; quaternary 8),
+/// since the closed polygon has `P · m^{k0}` points at level `k0`.
+///
+/// ```
+/// use subdepth_core::worst_case::max_worst_k0;
+/// assert_eq!([2, 3, 4, 5].map(max_worst_k0), [16, 10, 8, 6]);
+/// ```
+pub fn max_worst_k0(m: usize) -> usize {
+    let mut k = 0;
+    let mut p = 1usize;
+    while m >= 2 && p.saturating_mul(m) <= 1 << MAX_WORST_K0 {
+        p *= m;
+        k += 1;
+    }
+    k
+}
+
+/// The worst sequence for the k0-fold operator
+/// `(S^{k0} u)_J = Σ_n C_{J + off − m^{k0} n} u_n`, `off = t m (m^{k0} − 1)/(m − 1)`
+/// (binary: `2t(2^{k0}−1)`), of an eq-7 mask (length `m(t+1)`) of arity `m`; with `balance`, the
+/// values outside the window make the period sum to 0 (needed for differences of a closed
+/// polygon).
+fn worst_sequence(
+    mask: &[BigRational],
+    t: usize,
+    m: usize,
+    k0: usize,
+    balance: bool,
+) -> WorstSequence {
+    let (r, norm, c) = worst_class(mask, m, k0);
     let len = c.len().max(1);
     let period = if balance { 2 * len } else { len };
-    let big = 1i128 << k0;
-    let shift = 2 * t as i128 * (big - 1);
+    let big = (m as i128).pow(k0 as u32);
+    let shift = t as i128 * m as i128 * (big - 1) / (m as i128 - 1);
     let j = (r as i128 - shift).rem_euclid(big);
-    let base = (j + shift - r as i128) / big; // n = base − q reads C_{r + 2^k q}
+    let base = (j + shift - r as i128) / big; // n = base − q reads C_{r + m^k q}
     let mut values = vec![BigRational::zero(); period];
     let mut used = vec![false; period];
     let mut sum = BigRational::zero();
@@ -130,6 +213,17 @@ fn worst_sequence(mask: &[BigRational], t: usize, k0: usize, balance: bool) -> W
     }
 }
 
+/// Checks `k0` for the worst-case inputs of `s` ([`check_k0`], then [`max_worst_k0`] of its
+/// arity) and returns the arity.
+fn check_worst_k0(s: &Scheme, k0: usize) -> Result<usize, ConstantsError> {
+    check_k0(k0)?;
+    let m = crate::refine::arity(s);
+    if k0 > max_worst_k0(m) {
+        return Err(ConstantsError::BadK0(k0));
+    }
+    Ok(m)
+}
+
 /// A worst-case closed polygon (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -153,11 +247,8 @@ pub struct WorstPolygon {
 /// assert_eq!(levels[4].diff_norm(), w.d.0);
 /// ```
 pub fn worst_polygon(s: &Scheme, k0: usize) -> Result<WorstPolygon, ConstantsError> {
-    check_k0(k0)?;
-    if k0 > MAX_WORST_K0 {
-        return Err(ConstantsError::BadK0(k0));
-    }
-    let u = worst_sequence(&eq7_d_mask(s), s.t(), k0, true);
+    let m = check_worst_k0(s, k0)?;
+    let u = worst_sequence(&eq7_d_mask(s), s.t(), m, k0, true);
     let polygon = Polygon {
         points: cumulative(&u.values).into_iter().map(|x| vec![x]).collect(),
         closed: true,
@@ -231,12 +322,9 @@ impl WorstField {
 /// assert!(w.fg.value() > 0.40902);
 /// ```
 pub fn worst_field(s: &Scheme, k0: usize) -> Result<WorstField, ConstantsError> {
-    check_k0(k0)?;
-    if k0 > MAX_WORST_K0 {
-        return Err(ConstantsError::BadK0(k0));
-    }
-    let u = worst_sequence(&eq7_d_mask(s), s.t(), k0, true);
-    let v = worst_sequence(&eq7_f_mask(s), s.t(), k0, false);
+    let m = check_worst_k0(s, k0)?;
+    let u = worst_sequence(&eq7_d_mask(s), s.t(), m, k0, true);
+    let v = worst_sequence(&eq7_f_mask(s), s.t(), m, k0, false);
     let fg = &u.norm * &v.norm;
     Ok(WorstField {
         g: cumulative(&u.values),

@@ -9,21 +9,21 @@ use num_traits::One;
 use crate::refine::{Coord, Grid, Polygon};
 
 /// Linear-interpolation weights of the level-`k` polygon (`n` points) at the level-`k+sh`
-/// vertex `big`: one or two `(index, weight)` pairs, or `None` outside an open polygon.
+/// vertex `big` (parameter `big / m^sh` in level-`k` units): one or two `(index, weight)` pairs,
+/// or `None` outside an open polygon.
 fn weights<T: Coord>(
     big: usize,
-    sh: usize,
     n: usize,
     closed: bool,
     fracs: &Fracs<T>,
 ) -> Option<Vec<(usize, T)>> {
-    // In u64 (also on 32-bit targets), with `sh ≤ MAX_LEVELS = 64`.
-    let (i, m) = if sh >= 64 {
-        (0usize, big as u64)
-    } else {
-        ((big as u64 >> sh) as usize, big as u64 & ((1u64 << sh) - 1))
+    // `m^sh` in u128 when it fits (it need not: an open polygon may stay short for many levels,
+    // and then every `big < m^sh`).
+    let (i, rem) = match fracs.den {
+        Some(den) => ((big as u128 / den) as usize, big as u128 % den),
+        None => (0usize, big as u128),
     };
-    if m == 0 {
+    if rem == 0 {
         let i = if closed { i % n } else { i };
         return (i < n).then(|| vec![(i, T::one())]);
     }
@@ -35,40 +35,58 @@ fn weights<T: Coord>(
         }
         (i, i + 1)
     };
-    let (x, one_minus_x) = fracs.get(m);
+    let (x, one_minus_x) = fracs.get(rem);
     Some(vec![(i0, one_minus_x), (i1, x)])
 }
 
-/// `(m / 2^sh, 1 − m / 2^sh)`: a table for `m = 0..2^sh` built by exact dyadic steps when
-/// `2^sh` is small, else computed on demand (an open polygon may stay short for many levels).
+/// `(r / m^sh, 1 − r / m^sh)`: a table for `r = 0..m^sh` built by exact steps when `m^sh` is
+/// small, else computed on demand.
 struct Fracs<T> {
+    m: usize,
     sh: usize,
+    /// `m^sh`, if it fits in a `u128`.
+    den: Option<u128>,
     table: Vec<(T, T)>,
 }
 
-/// The largest `sh` whose fractions are tabulated.
-const FRAC_TABLE_SHIFT: usize = 16;
+/// The largest `m^sh` whose fractions are tabulated.
+const FRAC_TABLE_SIZE: u128 = 1 << 16;
 
 impl<T: Coord> Fracs<T> {
-    fn new(sh: usize) -> Self {
+    fn new(m: usize, sh: usize) -> Self {
+        let den = u32::try_from(sh)
+            .ok()
+            .and_then(|e| (m as u128).checked_pow(e));
         let mut table = Vec::new();
-        if sh <= FRAC_TABLE_SHIFT {
-            let step =
-                T::from_rational(&BigRational::new(BigInt::from(1), BigInt::from(1u64) << sh));
-            let mut x = T::zero();
-            table.reserve(1 << sh);
-            for _ in 0..(1usize << sh) {
-                table.push((x.clone(), T::one() - x.clone()));
-                x = x + step.clone();
+        if let Some(size) = den.filter(|d| *d <= FRAC_TABLE_SIZE) {
+            table.reserve(size as usize);
+            if m == 2 {
+                // Dyadic steps are exact in every `T` (also `f64`).
+                let step = T::from_rational(&BigRational::new(BigInt::from(1), BigInt::from(size)));
+                let mut x = T::zero();
+                for _ in 0..size {
+                    table.push((x.clone(), T::one() - x.clone()));
+                    x = x + step.clone();
+                }
+            } else {
+                // `r / m^sh` rounded once per entry (in `f64`), not accumulated.
+                for r in 0..size {
+                    let x = BigRational::new(BigInt::from(r), BigInt::from(size));
+                    let one_minus = BigRational::one() - &x;
+                    table.push((T::from_rational(&x), T::from_rational(&one_minus)));
+                }
             }
         }
-        Fracs { sh, table }
+        Fracs { m, sh, den, table }
     }
-    fn get(&self, m: u64) -> (T, T) {
-        if let Some(v) = self.table.get(m as usize) {
+    fn get(&self, r: u128) -> (T, T) {
+        if let Some(v) = self.table.get(r as usize) {
             return v.clone();
         }
-        let x = BigRational::new(BigInt::from(m), BigInt::from(1u32) << self.sh);
+        let x = BigRational::new(
+            BigInt::from(r),
+            num_traits::pow(BigInt::from(self.m), self.sh),
+        );
         let one_minus = BigRational::one() - &x;
         (T::from_rational(&x), T::from_rational(&one_minus))
     }
@@ -91,23 +109,30 @@ fn max_dist_to<'a, T: Coord + 'a>(target: &[T], terms: impl Iterator<Item = (T, 
     best
 }
 
-/// `‖F^{fine} − F^{coarse}‖∞` at the fine vertices, fine = coarse refined `sh` levels.
-pub(super) fn curve_distance<T: Coord>(coarse: &Polygon<T>, fine: &Polygon<T>, sh: usize) -> T {
-    curve_distance_upto(coarse, fine, sh, fine.points.len())
+/// `‖F^{fine} − F^{coarse}‖∞` at the fine vertices, fine = coarse refined `sh` levels by a
+/// scheme of arity `m`.
+pub(super) fn curve_distance<T: Coord>(
+    coarse: &Polygon<T>,
+    fine: &Polygon<T>,
+    m: usize,
+    sh: usize,
+) -> T {
+    curve_distance_upto(coarse, fine, m, sh, fine.points.len())
 }
 
 /// [`curve_distance`] over the fine vertices of index `< upto` only.
 pub(super) fn curve_distance_upto<T: Coord>(
     coarse: &Polygon<T>,
     fine: &Polygon<T>,
+    m: usize,
     sh: usize,
     upto: usize,
 ) -> T {
     let n = coarse.points.len();
-    let fracs = Fracs::<T>::new(sh);
+    let fracs = Fracs::<T>::new(m, sh);
     let mut best = T::zero();
     for (big, p) in fine.points.iter().enumerate().take(upto) {
-        if let Some(w) = weights::<T>(big, sh, n, coarse.closed, &fracs) {
+        if let Some(w) = weights::<T>(big, n, coarse.closed, &fracs) {
             let d = max_dist_to(
                 p,
                 w.into_iter().map(|(i, x)| (x, coarse.points[i].as_slice())),
@@ -120,16 +145,17 @@ pub(super) fn curve_distance_upto<T: Coord>(
     best
 }
 
-pub(super) fn grid_distance<T: Coord>(coarse: &Grid<T>, fine: &Grid<T>, sh: usize) -> T {
-    let fracs = Fracs::<T>::new(sh);
+/// `‖F^{fine} − F^{coarse}‖∞` of the bilinear interpolants at the fine nodes (arity `m`).
+pub(super) fn grid_distance<T: Coord>(coarse: &Grid<T>, fine: &Grid<T>, m: usize, sh: usize) -> T {
+    let fracs = Fracs::<T>::new(m, sh);
     let (wrap_i, wrap_j) = (coarse.closed.wraps_i(), coarse.closed.wraps_j());
     let mut best = T::zero();
     for bi in 0..fine.rows {
-        let Some(wi) = weights::<T>(bi, sh, coarse.rows, wrap_i, &fracs) else {
+        let Some(wi) = weights::<T>(bi, coarse.rows, wrap_i, &fracs) else {
             continue;
         };
         for bj in 0..fine.cols {
-            let Some(wj) = weights::<T>(bj, sh, coarse.cols, wrap_j, &fracs) else {
+            let Some(wj) = weights::<T>(bj, coarse.cols, wrap_j, &fracs) else {
                 continue;
             };
             let terms = wi.iter().flat_map(|(i, x)| {

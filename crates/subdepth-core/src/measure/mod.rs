@@ -228,13 +228,14 @@ pub fn measure_curve<T: Coord>(s: &Scheme, levels: &[Polygon<T>]) -> Measurement
     assert!(!levels.is_empty(), "at least level 0");
     let g = T::from_rational(&gamma(s));
     let closed = levels[0].closed;
+    let m = crate::refine::arity(s);
     let rows = level_rows(
         levels,
         |p| {
             let diff = p.diff_norm();
             (p.points.len(), diff.clone(), Vec::new(), g.clone() * diff)
         },
-        curve_distance,
+        |c, f, sh| curve_distance(c, f, m, sh),
     );
     assemble(Geometry::Curve, g, curve_tail_factor(s), closed, rows)
 }
@@ -245,6 +246,7 @@ pub fn measure_surface<T: Coord>(s: &Scheme, levels: &[Grid<T>]) -> Measurements
     assert!(!levels.is_empty(), "at least level 0");
     let g = T::from_rational(&gamma(s));
     let a = T::from_rational(&rule_norm(s));
+    let m = crate::refine::arity(s);
     // The lower end needs the whole limit surface's domain: both directions periodic.
     let closed = levels[0].closed == crate::refine::Closure::Both;
     let rows = level_rows(
@@ -261,7 +263,7 @@ pub fn measure_surface<T: Coord>(s: &Scheme, levels: &[Grid<T>]) -> Measurements
             let bound = g.clone() * if b1 < b2 { b1 } else { b2 };
             (p.points.len(), diff, diffs.to_vec(), bound)
         },
-        grid_distance,
+        |c, f, sh| grid_distance(c, f, m, sh),
     );
     assemble(Geometry::Surface, g, surface_tail_factor(s), closed, rows)
 }

@@ -47,7 +47,9 @@ pub fn surface_tail_factor(s: &Scheme) -> Option<(usize, BigRational, BigRationa
 /// The lower end needs vertices where the limit exists: every vertex of a closed polygon; for
 /// an open polygon with `t ≥ 1`, whose parameter domain `[0, (n_k − 1)/2^k]` shrinks by
 /// `(2t − 1)/2^{k+1}` per level to `[0, (n_L − 2t)/2^L]`, the level-`L` vertices of index
-/// `≤ n_L − 2t`; otherwise (`t = 0`, or no such vertex) it is `None`.
+/// `≤ n_L − 2t`; otherwise (`t = 0`, or no such vertex) it is `None`. For arity `m` the domain
+/// `[0, (n_k − 1)/m^k]` shrinks by `(t − 1 + 1/m)/m^k` per level to
+/// `[0, (n_L − m t/(m − 1))/m^L]`: the vertices of index `≤ n_L − ⌈m t/(m − 1)⌉`.
 ///
 /// ```
 /// use subdepth_core::{presets::preset, refine::{Polygon, refine}, measure::limit_interval};
@@ -79,21 +81,24 @@ pub fn limit_interval<T: Coord>(
     }
     let (_, _, f) = curve_tail_factor(s)?;
     let g = T::from_rational(&gamma(s));
+    let m = crate::refine::arity(s);
     let tail = g * levels[deepest].diff_norm() * T::from_rational(&f);
     let deep = if k == deepest {
         T::zero()
     } else {
-        curve_distance(&levels[k], &levels[deepest], deepest - k)
+        curve_distance(&levels[k], &levels[deepest], m, deepest - k)
     };
     let t = s.t();
     let n_l = levels[deepest].points.len();
+    // The limit's domain ends at `(n_L − m t/(m − 1)) / m^L`: vertices of index `≤ n_L − lost`.
+    let lost = (m * t).div_ceil(m - 1);
     let inside = if levels[0].closed {
         Some(deep.clone())
-    } else if t >= 1 && n_l >= 2 * t {
+    } else if t >= 1 && n_l >= lost {
         Some(if k == deepest {
             T::zero()
         } else {
-            curve_distance_upto(&levels[k], &levels[deepest], deepest - k, n_l - 2 * t + 1)
+            curve_distance_upto(&levels[k], &levels[deepest], m, deepest - k, n_l - lost + 1)
         })
     } else {
         None

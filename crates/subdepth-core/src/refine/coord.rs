@@ -88,13 +88,14 @@ impl Coord for BigRational {
         let lcm = |xs: &mut dyn Iterator<Item = &BigRational>| {
             xs.fold(BigInt::one(), |l, x| l.lcm(x.denom()))
         };
-        let d = lcm(&mut s.a0().iter().chain(s.a1()));
+        let rules = super::rule::scheme_rules(s);
+        let d = lcm(&mut rules.iter().flat_map(|r| r.iter()));
         let q = lcm(&mut p.points.iter().flatten());
         let scale = |r: &[BigRational]| -> Vec<BigInt> {
             r.iter().map(|x| x.numer() * (&d / x.denom())).collect()
         };
         let rules = Rules {
-            a: [scale(s.a0()), scale(s.a1())],
+            a: rules.iter().map(|r| scale(r)).collect(),
             t: s.t(),
         };
         let mut level_den = vec![q.clone()];

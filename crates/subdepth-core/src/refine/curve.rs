@@ -61,10 +61,11 @@ pub(super) fn dist<T: Coord>(p: &[T], q: &[T]) -> T {
     best
 }
 
-/// Eq. (1), one step: `f^{k+1}_{2i+e} = Σ_{m=0}^{t} a_{e,m} f^k_{i+m}`.
+/// Eq. (1), one step: `f^{k+1}_{2i+e} = Σ_{m=0}^{t} a_{e,m} f^k_{i+m}`; for a scheme of arity
+/// `m`, `f^{k+1}_{m i + e} = Σ_j a_{e,j} f^k_{i+j}`, `e = 0..m−1`.
 ///
-/// Closed polygons double their point count; open ones keep `2 (n − t)` points (see the module
-/// docs for their parameters).
+/// Closed polygons multiply their point count by `m`; open ones keep `m (n − t)` points (see the
+/// module docs for their parameters).
 ///
 /// ```
 /// use subdepth_core::{presets::preset, refine::{Polygon, refine_step}};
@@ -106,7 +107,7 @@ pub fn refine<T: Coord>(
     levels: usize,
 ) -> Result<Vec<Polygon<T>>, RefineError> {
     check_points(&p.points)?;
-    let counts = level_counts(p.points.len(), 1, s.t(), p.closed, levels)?;
+    let counts = level_counts(p.points.len(), 1, s.t(), p.closed, super::arity(s), levels)?;
     check_total(levels, counts.iter().copied())?;
     Ok(T::refine_levels(s, p, levels))
 }

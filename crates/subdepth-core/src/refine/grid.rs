@@ -92,8 +92,9 @@ impl<T: Coord> Grid<T> {
 /// Eq. (5), `levels` steps: the grids of levels `0..=levels`, periodic in the directions
 /// `g.closed` names and open (losing `t` nodes per level at the far end) in the others.
 ///
-/// Eq. (5) is `f^{k+1}_{2i+e1, 2j+e2} = Σ_p Σ_q a_{e1,p} a_{e2,q} f^k_{i+p, j+q}`; its double
-/// sum factorises, so each step applies rule (1) along `i` (for every `j`) and then along `j`:
+/// Eq. (5) is `f^{k+1}_{2i+e1, 2j+e2} = Σ_p Σ_q a_{e1,p} a_{e2,q} f^k_{i+p, j+q}` (for arity
+/// `m`: `f^{k+1}_{m i+e1, m j+e2}`, `e1, e2 = 0..m−1`, the tensor product of two copies of the
+/// m-ary scheme); its double sum factorises, so each step applies rule (1) along `i` (for every `j`) and then along `j`:
 /// the same numbers, `O(t)` instead of `O(t²)` work per node.
 ///
 /// ```
@@ -116,8 +117,9 @@ pub fn refine_grid<T: Coord>(
     let dim = check_points(&g.points)?;
     let t = s.t();
     let (wrap_i, wrap_j) = (g.closed.wraps_i(), g.closed.wraps_j());
-    let rows = level_counts(g.rows, 1, t, wrap_i, levels)?;
-    let cols = level_counts(g.cols, 1, t, wrap_j, levels)?;
+    let m = super::arity(s);
+    let rows = level_counts(g.rows, 1, t, wrap_i, m, levels)?;
+    let cols = level_counts(g.cols, 1, t, wrap_j, m, levels)?;
     check_total(
         levels,
         rows.iter().zip(&cols).map(|(r, c)| r.saturating_mul(*c)),

@@ -1,9 +1,12 @@
-//! Rule (1) on real polygons and its tensor product (5) on real grids, exactly or in `f64`.
+//! Rule (1) on real polygons and its tensor product (5) on real grids, exactly or in `f64`,
+//! for schemes of any arity `m ≥ 2` (`m` rules, `f^{k+1}_{m i + e} = Σ_j a_{e,j} f^k_{i+j}`).
+//! Below, `2` is `m` for an m-ary scheme.
 //!
 //! # Parametrisation
 //!
-//! As in Theorem 1, the vertex `f^k_i` of level `k` sits at parameter `i / 2^k`, and `F^k` is
-//! the piecewise-linear polygon through the vertices (the bilinear interpolant for grids).
+//! As in Theorem 1, the vertex `f^k_i` of level `k` sits at parameter `i / 2^k` (`i / m^k`),
+//! and `F^k` is the piecewise-linear polygon through the vertices (the bilinear interpolant for
+//! grids).
 //!
 //! - **Closed** (periodic) polygons of `n` points: indices are taken mod `n · 2^k`; level `k`
 //!   has `n · 2^k` points and `f^{k+1}_{2i+e} = Σ_m a_{e,m} f^k_{(i+m) mod n_k}`.
@@ -11,7 +14,7 @@
 //!   `f^{k+1}_{2i+e}` for `0 ≤ i ≤ n_k − 1 − t`, so `n_{k+1} = 2 (n_k − t)`. Indices are *not*
 //!   shifted: `f^{k+1}_{2i}` keeps parameter `2i / 2^{k+1} = i / 2^k`, so the `t` points lost per
 //!   level are lost at the right end, and the parameter domain of level `k` is
-//!   `[0, (n_k − 1) / 2^k]` (nested for `t ≥ 1`).
+//!   `[0, (n_k − 1) / 2^k]` (nested for `t ≥ 1`). For arity `m`: `n_{k+1} = m (n_k − t)`.
 //!
 //! Grids (eq. 5) use the same conventions in each direction: `f^k_{i,j}` at `(i, j) / 2^k`,
 //! each direction closed or open on its own ([`Closure`]: a torus, a cylinder either way, or an
@@ -29,7 +32,9 @@
 //! points (grid nodes count as points; [`RefineError::TooManyPoints`]), if all levels together
 //! would hold more than [`MAX_TOTAL_POINTS`] ([`RefineError::TooMuchOutput`]), or if more than
 //! [`MAX_LEVELS`] levels are asked for ([`RefineError::TooManyLevels`]; an open polygon of
-//! `2t` points keeps `2t` points forever, so the point caps alone do not bound the work).
+//! `2t` points keeps `2t` points forever, so the point caps alone do not bound the work). The
+//! caps count points, so they hold for every arity: a closed level grows like `m^k`, and the
+//! counts are computed (saturating) before any work.
 
 //! # Layout
 //!
@@ -51,6 +56,11 @@ pub use closure::Closure;
 pub use coord::Coord;
 pub use curve::{Polygon, refine, refine_f64, refine_step, try_refine_f64};
 pub use grid::{Grid, refine_grid};
+
+/// The arity `m` of a scheme (its number of rules).
+pub(crate) fn arity(_s: &crate::scheme::Scheme) -> usize {
+    2
+}
 
 /// The largest number of points (or grid nodes) one level may hold: `2^20`.
 pub const MAX_POINTS: usize = 1 << 20;

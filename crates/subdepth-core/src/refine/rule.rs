@@ -1,5 +1,6 @@
-//! Eq. (1) once along one sequence of points, `f^{k+1}_{2i+e} = Σ_m a_{e,m} f^k_{i+m}`: the
-//! step of a curve and of each direction of the tensor product (5).
+//! Eq. (1) once along one sequence of points, for any arity `m`:
+//! `f^{k+1}_{m i + e} = Σ_j a_{e,j} f^k_{i+j}` (`e = 0..m−1`): the step of a curve and of each
+//! direction of the tensor product (5).
 
 use num_rational::BigRational;
 
@@ -7,24 +8,38 @@ use super::coord::{Coord, Ring};
 use super::size::next_count;
 use crate::scheme::Scheme;
 
-/// The two rules of eq. (1) converted once into `T`.
+/// The `m` rules of the scheme, `a_0 … a_{m−1}` (for `m = 2` eq. (1)'s `a0`, `a1`).
+pub(crate) fn scheme_rules(s: &Scheme) -> Vec<&[BigRational]> {
+    (0..crate::refine::arity(s)).map(|e| s.rule(e)).collect()
+}
+
+/// The `m` rules of eq. (1) converted once into `T`.
 #[derive(Clone, Debug)]
 pub(super) struct Rules<T> {
-    pub(super) a: [Vec<T>; 2],
+    /// `a_0 … a_{m−1}`, each of length `t + 1`.
+    pub(super) a: Vec<Vec<T>>,
     pub(super) t: usize,
+}
+
+impl<T> Rules<T> {
+    /// The arity `m`.
+    pub(super) fn arity(&self) -> usize {
+        self.a.len()
+    }
 }
 
 impl<T: Coord> Rules<T> {
     pub(super) fn new(s: &Scheme) -> Self {
         let conv = |r: &[BigRational]| r.iter().map(T::from_rational).collect();
         Rules {
-            a: [conv(s.a0()), conv(s.a1())],
+            a: scheme_rules(s).into_iter().map(conv).collect(),
             t: s.t(),
         }
     }
 }
 
-/// One application of rule (1) along a sequence of `n` points given by `get(i)`.
+/// One application of rule (1) along a sequence of `n` points given by `get(i)`: `m` outputs per
+/// window, `m n` points closed, `m (n − t)` open.
 pub(super) fn refine_seq<'a, T: Ring + 'a>(
     rules: &Rules<T>,
     n: usize,
@@ -33,16 +48,17 @@ pub(super) fn refine_seq<'a, T: Ring + 'a>(
     get: impl Fn(usize) -> &'a [T],
 ) -> Vec<Vec<T>> {
     let t = rules.t;
-    let m = next_count(n, t, closed).expect("checked by level_counts") / 2;
-    let mut out = Vec::with_capacity(2 * m);
-    for i in 0..m {
+    let m = rules.arity();
+    let windows = next_count(n, t, closed, m).expect("checked by level_counts") / m;
+    let mut out = Vec::with_capacity(m * windows);
+    for i in 0..windows {
         for rule in &rules.a {
             let mut p = vec![T::zero(); dim];
-            for (mm, a) in rule.iter().enumerate() {
+            for (j, a) in rule.iter().enumerate() {
                 if a.is_zero() {
                     continue;
                 }
-                for (x, y) in p.iter_mut().zip(get((i + mm) % n)) {
+                for (x, y) in p.iter_mut().zip(get((i + j) % n)) {
                     *x = x.clone() + a.clone() * y.clone();
                 }
             }

@@ -21,23 +21,26 @@ pub(super) fn check_points<T>(points: &[Vec<T>]) -> Result<usize, RefineError> {
     Ok(dim)
 }
 
-/// The number of points of the next level: `2n` closed, `2(n − t)` open (`None` if too short).
-pub(super) fn next_count(n: usize, t: usize, closed: bool) -> Option<usize> {
+/// The number of points of the next level of an m-ary scheme: `m n` closed, `m (n − t)` open
+/// (`None` if too short; saturating, so that a count above the caps stays above them).
+pub(super) fn next_count(n: usize, t: usize, closed: bool, m: usize) -> Option<usize> {
     if closed {
-        Some(2 * n)
+        Some(m.saturating_mul(n))
     } else if n > t {
-        Some(2 * (n - t))
+        Some(m.saturating_mul(n - t))
     } else {
         None
     }
 }
 
-/// Point counts of levels `0..=levels` (one direction), checked against the cap and the stencil.
+/// Point counts of levels `0..=levels` (one direction, arity `m`: the counts grow like `m^k`),
+/// checked against the cap and the stencil.
 pub(super) fn level_counts(
     n0: usize,
     other: usize,
     t: usize,
     closed: bool,
+    m: usize,
     levels: usize,
 ) -> Result<Vec<usize>, RefineError> {
     if levels > MAX_LEVELS {
@@ -49,7 +52,7 @@ pub(super) fn level_counts(
     let mut counts = vec![n0];
     let mut n = n0;
     for level in 1..=levels {
-        n = next_count(n, t, closed).ok_or(RefineError::TooShort {
+        n = next_count(n, t, closed, m).ok_or(RefineError::TooShort {
             level: level - 1,
             points: n,
             needed: t + 1,

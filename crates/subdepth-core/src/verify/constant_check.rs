@@ -205,7 +205,10 @@ pub fn verify_surfaces(s: &Scheme, k_max: usize) -> Result<Vec<SurfaceCheck>, Ve
         let w = worst_field(s, k0)?;
         let (rows, cols) = (w.g.len(), w.v.values.len());
         let err = |source| VerifyError::Refine { k0, source };
-        let nodes = (rows * cols).saturating_mul(1usize << (2 * k0).min(60));
+        // Nodes at level k0: rows · cols · m^{2 k0} (saturating).
+        let m = crate::refine::arity(s);
+        let grow = (0..2 * k0).fold(1usize, |x, _| x.saturating_mul(m));
+        let nodes = (rows * cols).saturating_mul(grow);
         let (attained, method) = if nodes <= MAX_GRID_NODES {
             let levels = refine_grid(s, &w.grid(), k0).map_err(err)?;
             let a = ratio(
