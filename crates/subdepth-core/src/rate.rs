@@ -79,7 +79,8 @@ const ROOT_BITS: usize = 32;
 pub struct RateBracket {
     /// A rational `≤ max_w (|tr(T_w^n)| / L)^{1/(n|w|)} ≤ ρ` (rounded down).
     pub lower: Exact,
-    /// The word `e_1 … e_j` (as `"011"`) attaining `lower`, or `null` when every trace vanished.
+    /// The word `e_1 … e_j` (as `"011"`; map indices `0-9a-f` for arity `m > 2`) attaining
+    /// `lower`, or `null` when every trace vanished.
     pub lower_word: Option<String>,
     /// `n`, the power of the traces.
     pub power: u64,
@@ -105,33 +106,79 @@ pub struct RateBracket {
 /// assert_eq!(t1, vec![vec![q(2), q(1)], vec![q(0), q(0)]]);
 /// ```
 pub fn class_maps(d: &[BigRational]) -> [Vec<Vec<BigRational>>; 2] {
-    maps_of(d)
+    let [t0, t1]: [Vec<Vec<BigRational>>; 2] =
+        maps_of(d, 2).try_into().expect("two maps for arity 2");
+    [t0, t1]
 }
 
-fn maps_of<T: Clone + Zero>(d: &[T]) -> [Vec<Vec<T>>; 2] {
+/// The `m` class maps `T_0 … T_{m−1}` of the residue-class walk of an arity-`m` mask (eq. 15 for
+/// arity `m`, residues mod `m^k`): `(T_e)_{q,p} = d_{e + m q − p}`, `L × L` with `L = |d|`
+/// (`R^L` is invariant: `(T_e w)_q ≠ 0` needs `m q < 2L − 1`).
+///
+/// ```
+/// use subdepth_core::rate::class_maps_of_arity;
+/// use num_rational::BigRational;
+/// let q = |n: i64| BigRational::from_integer(n.into());
+/// let t = class_maps_of_arity(&[q(1), q(2), q(3)], 3);
+/// assert_eq!(t.len(), 3);
+/// assert_eq!(t[1][1], vec![q(0), q(0), q(3)]); // (T_1)_{1,p} = d_{4 − p}
+/// ```
+pub fn class_maps_of_arity(d: &[BigRational], m: usize) -> Vec<Vec<Vec<BigRational>>> {
+    maps_of(d, m)
+}
+
+fn maps_of<T: Clone + Zero>(d: &[T], m: usize) -> Vec<Vec<Vec<T>>> {
     let l = d.len();
     let entry = |e: usize, q: usize, p: usize| -> T {
-        let i = (e + 2 * q) as i64 - p as i64;
+        let i = (e + m * q) as i64 - p as i64;
         if i >= 0 && (i as usize) < l {
             d[i as usize].clone()
         } else {
             T::zero()
         }
     };
-    [0, 1].map(|e| {
-        (0..l)
-            .map(|q| (0..l).map(|p| entry(e, q, p)).collect())
-            .collect()
-    })
+    (0..m)
+        .map(|e| {
+            (0..l)
+                .map(|q| (0..l).map(|p| entry(e, q, p)).collect())
+                .collect()
+        })
+        .collect()
 }
 
 /// The Lyndon words over `{0, 1}` of lengths `1..=max_len`: one per cyclic class of aperiodic
 /// words (every periodic product's spectral radius is that of one of them, up to powers).
 pub fn lyndon_words(max_len: usize) -> Vec<Vec<u8>> {
+    lyndon_words_over(2, max_len)
+}
+
+/// The Lyndon words over `{0, …, m−1}` (`2 ≤ m ≤ 16`) of lengths `1..=max_len`, at most
+/// `m^max_len ≤ 2^20` words enumerated.
+///
+/// ```
+/// use subdepth_core::rate::lyndon_words_over;
+/// // Necklace counts of aperiodic ternary words: 3, 3, 8.
+/// let w = lyndon_words_over(3, 3);
+/// assert_eq!((1..=3).map(|j| w.iter().filter(|x| x.len() == j).count()).collect::<Vec<_>>(), [3, 3, 8]);
+/// ```
+pub fn lyndon_words_over(m: usize, max_len: usize) -> Vec<Vec<u8>> {
+    let m = m.clamp(2, 16);
     let mut out = Vec::new();
-    for j in 1..=max_len.min(20) {
-        for bits in 0u32..(1 << j) {
-            let w: Vec<u8> = (0..j).map(|i| ((bits >> i) & 1) as u8).collect();
+    let mut count = 1usize;
+    for j in 1..=max_len {
+        count = count.saturating_mul(m);
+        if count > 1 << 20 {
+            break;
+        }
+        for code in 0..count {
+            let mut c = code;
+            let w: Vec<u8> = (0..j)
+                .map(|_| {
+                    let e = (c % m) as u8;
+                    c /= m;
+                    e
+                })
+                .collect();
             let smaller_than_rotations = (1..j).all(|s| {
                 let rot: Vec<u8> = w[s..].iter().chain(&w[..s]).copied().collect();
                 w < rot
@@ -162,6 +209,11 @@ fn mat_mul(a: &Mat, b: &Mat) -> Mat {
         }
     }
     c
+}
+
+/// The letter of a map index in a word: `0-9`, then `a-f`.
+fn letter(e: u8) -> char {
+    char::from_digit(u32::from(e), 16).expect("m ≤ 16")
 }
 
 /// `tr(A²)` without forming `A²`.
@@ -222,20 +274,53 @@ fn best_k(norms: &[BigRational]) -> usize {
 ///
 /// If `norms` is empty.
 pub fn rate_bracket(d: &[BigRational], norms: &[BigRational], opts: &RateOptions) -> RateBracket {
+    rate_bracket_of_arity(d, 2, norms, opts)
+}
+
+/// [`rate_bracket`] for a mask of arity `m` (`2 ≤ m ≤ 16`; `norms` the `D_k` of eq. 15 with
+/// residues mod `m^k`): the joint spectral radius of the `m` maps of [`class_maps_of_arity`].
+/// The words are cut to the longest length `j ≤ opts.max_len` with `m^j ≤ 2^{max_len}`, so the
+/// lower bound costs about as much as the binary one (`max_len` in the result says how long).
+///
+/// ```
+/// use subdepth_core::rate::{rate_bracket_of_arity, RateOptions};
+/// use num_rational::BigRational;
+/// let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+/// // The ternary 2-point scheme's difference mask: every class sums to 1/3, D_k = 3^-k, ρ = 1/3.
+/// let d = vec![q(0, 1), q(0, 1), q(0, 1), q(1, 3), q(1, 3), q(1, 3)];
+/// let norms = vec![q(1, 3), q(1, 9)];
+/// let b = rate_bracket_of_arity(&d, 3, &norms, &RateOptions::default());
+/// assert!(b.lower.0 <= q(1, 3) && q(1, 3) <= b.upper.0);
+/// assert_eq!(b.upper_k, 1);
+/// ```
+///
+/// # Panics
+///
+/// If `norms` is empty.
+pub fn rate_bracket_of_arity(
+    d: &[BigRational],
+    m: usize,
+    norms: &[BigRational],
+    opts: &RateOptions,
+) -> RateBracket {
     assert!(!norms.is_empty(), "at least D_1");
+    let m = m.clamp(2, 16);
     let k = best_k(norms);
     let upper = root_up(&norms[k - 1], k);
-    let max_len = opts.max_len.clamp(1, 8);
+    let mut max_len = opts.max_len.clamp(1, 8);
+    while max_len > 1 && m.pow(max_len as u32) > 1 << opts.max_len.clamp(1, 8) {
+        max_len -= 1;
+    }
     let p = opts.power_log2.clamp(1, 12);
     let n = 1u64 << p;
     // Integer matrices M_e = den · T_e.
     let den = d.iter().fold(BigInt::one(), |acc, x| acc.lcm(x.denom()));
     let ints: Vec<BigInt> = d.iter().map(|x| x.numer() * (&den / x.denom())).collect();
-    let maps: [Mat; 2] = maps_of(&ints);
+    let maps: Vec<Mat> = maps_of(&ints, m);
     let dim = BigInt::from(d.len().max(1));
     let mut lower = BigRational::zero();
     let mut lower_word = None;
-    for w in lyndon_words(max_len) {
+    for w in lyndon_words_over(m, max_len) {
         // T_w = T_{e_j} ⋯ T_{e_1}: e_1 is applied first.
         let mut prod = maps[w[0] as usize].clone();
         for &e in &w[1..] {
@@ -255,7 +340,7 @@ pub fn rate_bracket(d: &[BigRational], norms: &[BigRational], opts: &RateOptions
         let b = root_down(&x, n as usize * j) / BigRational::from(den.clone());
         if b > lower {
             lower = b;
-            lower_word = Some(w.iter().map(|e| char::from(b'0' + e)).collect());
+            lower_word = Some(w.iter().map(|e| letter(*e)).collect());
         }
     }
     RateBracket {
