@@ -47,12 +47,16 @@ pub(crate) struct SchemesArgs {
     pub(crate) json: bool,
 }
 
-/// Which scheme: a preset or two hand-typed rules.
+/// Which scheme: a preset, two hand-typed binary rules, or m hand-typed rules of any arity.
 #[derive(Args, Debug, Clone)]
 pub(crate) struct SchemeArgs {
     /// A preset name (see `subdepth schemes`).
-    #[arg(long, conflicts_with_all = ["a0", "a1"], required_unless_present_any = ["a0", "a1"])]
+    #[arg(long, conflicts_with_all = ["a0", "a1", "rules"], required_unless_present_any = ["a0", "a1", "rules"])]
     pub(crate) scheme: Option<String>,
+    /// The m rules a0; a1; …; a_{m-1} of a scheme of any arity m ≥ 2, semicolons between the
+    /// rules and commas inside ("1, 0; 2/3, 1/3; 1/3, 2/3": the ternary 2-point scheme).
+    #[arg(long, conflicts_with_all = ["a0", "a1"], allow_hyphen_values = true, value_name = "A0; A1; ...")]
+    pub(crate) rules: Option<String>,
     /// A parameter value, name=VALUE (exact expression), repeatable.
     #[arg(long = "param", value_name = "NAME=VALUE")]
     pub(crate) params: Vec<String>,
@@ -81,6 +85,10 @@ impl SchemeArgs {
             params,
             a0: split(&self.a0),
             a1: split(&self.a1),
+            rules: self
+                .rules
+                .as_deref()
+                .map(subdepth_core::scheme::split_rules),
             pad: self.pad,
             ..Default::default()
         })

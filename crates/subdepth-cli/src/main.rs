@@ -58,9 +58,9 @@ fn one_line(text: &str) -> String {
     if msg.is_empty() {
         msg = "error: invalid arguments".to_string();
     }
-    // A preset or two hand-typed rules: say both ways.
+    // A preset or hand-typed rules: say every way.
     if msg.contains("required arguments were not provided") && msg.contains("--scheme") {
-        msg.push_str(" (or --a0 and --a1)");
+        msg.push_str(" (or --a0 and --a1, or --rules)");
     }
     msg
 }

@@ -217,7 +217,7 @@ fn worst_sequence(
 /// arity) and returns the arity.
 fn check_worst_k0(s: &Scheme, k0: usize) -> Result<usize, ConstantsError> {
     check_k0(k0)?;
-    let m = crate::refine::arity(s);
+    let m = s.arity();
     if k0 > max_worst_k0(m) {
         return Err(ConstantsError::BadK0(k0));
     }

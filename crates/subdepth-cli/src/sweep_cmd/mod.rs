@@ -182,6 +182,7 @@ fn compute(a: &SweepArgs) -> Result<Merged, String> {
         params: a.params.clone(),
         a0: a.a0.clone(),
         a1: a.a1.clone(),
+        rules: None,
         pad: a.pad,
     }
     .spec()?;

@@ -228,7 +228,7 @@ pub fn measure_curve<T: Coord>(s: &Scheme, levels: &[Polygon<T>]) -> Measurement
     assert!(!levels.is_empty(), "at least level 0");
     let g = T::from_rational(&gamma(s));
     let closed = levels[0].closed;
-    let m = crate::refine::arity(s);
+    let m = s.arity();
     let rows = level_rows(
         levels,
         |p| {
@@ -246,7 +246,7 @@ pub fn measure_surface<T: Coord>(s: &Scheme, levels: &[Grid<T>]) -> Measurements
     assert!(!levels.is_empty(), "at least level 0");
     let g = T::from_rational(&gamma(s));
     let a = T::from_rational(&rule_norm(s));
-    let m = crate::refine::arity(s);
+    let m = s.arity();
     // The lower end needs the whole limit surface's domain: both directions periodic.
     let closed = levels[0].closed == crate::refine::Closure::Both;
     let rows = level_rows(

@@ -81,7 +81,7 @@ pub fn limit_interval<T: Coord>(
     }
     let (_, _, f) = curve_tail_factor(s)?;
     let g = T::from_rational(&gamma(s));
-    let m = crate::refine::arity(s);
+    let m = s.arity();
     let tail = g * levels[deepest].diff_norm() * T::from_rational(&f);
     let deep = if k == deepest {
         T::zero()

@@ -88,7 +88,7 @@ impl Coord for BigRational {
         let lcm = |xs: &mut dyn Iterator<Item = &BigRational>| {
             xs.fold(BigInt::one(), |l, x| l.lcm(x.denom()))
         };
-        let rules = super::rule::scheme_rules(s);
+        let rules = s.rules();
         let d = lcm(&mut rules.iter().flat_map(|r| r.iter()));
         let q = lcm(&mut p.points.iter().flatten());
         let scale = |r: &[BigRational]| -> Vec<BigInt> {

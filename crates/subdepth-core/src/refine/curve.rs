@@ -107,7 +107,7 @@ pub fn refine<T: Coord>(
     levels: usize,
 ) -> Result<Vec<Polygon<T>>, RefineError> {
     check_points(&p.points)?;
-    let counts = level_counts(p.points.len(), 1, s.t(), p.closed, super::arity(s), levels)?;
+    let counts = level_counts(p.points.len(), 1, s.t(), p.closed, s.arity(), levels)?;
     check_total(levels, counts.iter().copied())?;
     Ok(T::refine_levels(s, p, levels))
 }

@@ -117,7 +117,7 @@ pub fn refine_grid<T: Coord>(
     let dim = check_points(&g.points)?;
     let t = s.t();
     let (wrap_i, wrap_j) = (g.closed.wraps_i(), g.closed.wraps_j());
-    let m = super::arity(s);
+    let m = s.arity();
     let rows = level_counts(g.rows, 1, t, wrap_i, m, levels)?;
     let cols = level_counts(g.cols, 1, t, wrap_j, m, levels)?;
     check_total(

@@ -57,11 +57,6 @@ pub use coord::Coord;
 pub use curve::{Polygon, refine, refine_f64, refine_step, try_refine_f64};
 pub use grid::{Grid, refine_grid};
 
-/// The arity `m` of a scheme (its number of rules).
-pub(crate) fn arity(_s: &crate::scheme::Scheme) -> usize {
-    2
-}
-
 /// The largest number of points (or grid nodes) one level may hold: `2^20`.
 pub const MAX_POINTS: usize = 1 << 20;
 

@@ -8,11 +8,6 @@ use super::coord::{Coord, Ring};
 use super::size::next_count;
 use crate::scheme::Scheme;
 
-/// The `m` rules of the scheme, `a_0 … a_{m−1}` (for `m = 2` eq. (1)'s `a0`, `a1`).
-pub(crate) fn scheme_rules(s: &Scheme) -> Vec<&[BigRational]> {
-    (0..crate::refine::arity(s)).map(|e| s.rule(e)).collect()
-}
-
 /// The `m` rules of eq. (1) converted once into `T`.
 #[derive(Clone, Debug)]
 pub(super) struct Rules<T> {
@@ -32,7 +27,7 @@ impl<T: Coord> Rules<T> {
     pub(super) fn new(s: &Scheme) -> Self {
         let conv = |r: &[BigRational]| r.iter().map(T::from_rational).collect();
         Rules {
-            a: scheme_rules(s).into_iter().map(conv).collect(),
+            a: s.rules().iter().map(|r| conv(r)).collect(),
             t: s.t(),
         }
     }

@@ -206,7 +206,7 @@ pub fn verify_surfaces(s: &Scheme, k_max: usize) -> Result<Vec<SurfaceCheck>, Ve
         let (rows, cols) = (w.g.len(), w.v.values.len());
         let err = |source| VerifyError::Refine { k0, source };
         // Nodes at level k0: rows · cols · m^{2 k0} (saturating).
-        let m = crate::refine::arity(s);
+        let m = s.arity();
         let grow = (0..2 * k0).fold(1usize, |x, _| x.saturating_mul(m));
         let nodes = (rows * cols).saturating_mul(grow);
         let (attained, method) = if nodes <= MAX_GRID_NODES {
