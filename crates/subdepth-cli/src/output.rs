@@ -17,8 +17,39 @@ pub(crate) fn print_scheme(info: &SchemeInfo) {
     for (k, v) in &info.params {
         println!("  {k} = {v}");
     }
-    println!("  a0 = ({})", info.a0.join(", "));
-    println!("  a1 = ({})", info.a1.join(", "));
+    match &info.rules {
+        // Arity m > 2: every rule, and the arity.
+        Some(rules) => {
+            println!("  arity m = {}", info.arity);
+            for (e, r) in rules.iter().enumerate() {
+                println!("  a{e} = ({})", r.join(", "));
+            }
+        }
+        None => {
+            println!("  a0 = ({})", info.a0.join(", "));
+            println!("  a1 = ({})", info.a1.join(", "));
+        }
+    }
+}
+
+/// The scheme as the flags that name it again: `--a0 '…' --a1 '…'` for a binary scheme,
+/// `--rules '…; …; …'` for arity `m > 2`.
+pub(crate) fn rule_flags(info: &SchemeInfo) -> String {
+    match &info.rules {
+        Some(rules) => format!(
+            "--rules '{}'",
+            rules
+                .iter()
+                .map(|r| r.join(", "))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ),
+        None => format!(
+            "--a0 '{}' --a1 '{}'",
+            info.a0.join(", "),
+            info.a1.join(", ")
+        ),
+    }
 }
 
 /// The rate bracket of `constants` and `sweep` (core `rate`): `lower ≤ ρ ≤ upper`, rounded outward.

@@ -107,13 +107,20 @@ pub(crate) fn run(a: &RefineArgs) -> Result<(), String> {
         let levels = refine(&s, &p, a.levels).map_err(|e| e.to_string())?;
         let f = |x: &BigRational| format_exact(x);
         match format {
-            Format::Csv => csv(&levels, f),
+            Format::Csv => csv(s.arity(), &levels, f),
             Format::Json => {
                 let m = measure_curve(&s, &levels);
                 let v = |x: &BigRational| serde_json::Value::String(format_exact(x));
-                json(&info, closed, &levels, v, serde_json::to_value(&m))?
+                json(
+                    s.arity(),
+                    &info,
+                    closed,
+                    &levels,
+                    v,
+                    serde_json::to_value(&m),
+                )?
             }
-            Format::Svg => svg(&to_f64_levels(&levels), closed)?,
+            Format::Svg => svg(s.arity(), &to_f64_levels(&levels), closed)?,
             Format::Obj => unreachable!("refused above"),
         }
     } else {
@@ -122,13 +129,20 @@ pub(crate) fn run(a: &RefineArgs) -> Result<(), String> {
         let levels = refine(&s, &p, a.levels).map_err(|e| e.to_string())?;
         let f = |x: &f64| format!("{x}");
         match format {
-            Format::Csv => csv(&levels, f),
+            Format::Csv => csv(s.arity(), &levels, f),
             Format::Json => {
                 let m = measure_curve(&s, &levels);
                 let v = |x: &f64| serde_json::json!(x);
-                json(&info, closed, &levels, v, serde_json::to_value(&m))?
+                json(
+                    s.arity(),
+                    &info,
+                    closed,
+                    &levels,
+                    v,
+                    serde_json::to_value(&m),
+                )?
             }
-            Format::Svg => svg(&levels, closed)?,
+            Format::Svg => svg(s.arity(), &levels, closed)?,
             Format::Obj => unreachable!("refused above"),
         }
     };
@@ -161,10 +175,19 @@ fn to_f64_levels(levels: &[Polygon<BigRational>]) -> Vec<Polygon<f64>> {
         .collect()
 }
 
-/// The parameter `i / 2^k` of vertex `f^k_i`, exactly (any level).
-fn parameter(level: usize, i: usize) -> String {
-    let two = BigRational::from_integer(2.into());
-    format_exact(&(BigRational::from_integer(i.into()) / num_traits::pow(two, level)))
+/// `m^k` as an `f64` for drawing (binary: `2^min(k, 62)`, as before).
+fn scale(m: usize, k: usize) -> f64 {
+    if m == 2 {
+        (1u64 << k.min(62)) as f64
+    } else {
+        (m as f64).powi(k.min(1000) as i32)
+    }
+}
+
+/// The parameter `i / m^k` of vertex `f^k_i` of an m-ary scheme, exactly (any level).
+fn parameter(m: usize, level: usize, i: usize) -> String {
+    let base = BigRational::from_integer(m.into());
+    format_exact(&(BigRational::from_integer(i.into()) / num_traits::pow(base, level)))
 }
 
 /// `refine --surface`: eq. (5) on the grid of the file, open or closed per direction.
@@ -220,6 +243,7 @@ where
     };
     match format {
         Format::Csv => {
+            let m = s.arity();
             let dim = levels[0].points.first().map_or(0, Vec::len);
             let mut out = String::from("level,i,j,u,v");
             for c in 1..=dim {
@@ -229,7 +253,12 @@ where
             for (k, g) in levels.iter().enumerate() {
                 for i in 0..g.rows {
                     for j in 0..g.cols {
-                        let _ = write!(out, "{k},{i},{j},{},{}", parameter(k, i), parameter(k, j));
+                        let _ = write!(
+                            out,
+                            "{k},{i},{j},{},{}",
+                            parameter(m, k, i),
+                            parameter(m, k, j)
+                        );
                         for x in g.at(i, j) {
                             let _ = write!(out, ",{}", text(f(x)));
                         }
@@ -267,7 +296,7 @@ where
                 serde_json::to_string(&v).map_err(|e| e.to_string())?
             ))
         }
-        Format::Obj => obj(levels),
+        Format::Obj => obj(s.arity(), levels),
         Format::Svg => unreachable!("refused by run_surface"),
     }
 }
@@ -289,7 +318,7 @@ impl ToF64 for BigRational {
 
 /// A Wavefront OBJ mesh: one `o level_k` per level, its vertices row-major and one quad `f`
 /// per grid cell (wrapping in each closed direction), indices 1-based and global.
-fn obj<T: Coord + ToF64>(levels: &[Grid<T>]) -> Result<String, String> {
+fn obj<T: Coord + ToF64>(m: usize, levels: &[Grid<T>]) -> Result<String, String> {
     let dim = levels[0].points.first().map_or(0, Vec::len);
     if dim > 3 {
         return Err(format!(
@@ -304,11 +333,7 @@ fn obj<T: Coord + ToF64>(levels: &[Grid<T>]) -> Result<String, String> {
             for j in 0..g.cols {
                 let p: Vec<f64> = g.at(i, j).iter().map(ToF64::to_f64).collect();
                 let (x, y, z) = match dim {
-                    1 => (
-                        i as f64 / (1u64 << k.min(62)) as f64,
-                        j as f64 / (1u64 << k.min(62)) as f64,
-                        p[0],
-                    ),
+                    1 => (i as f64 / scale(m, k), j as f64 / scale(m, k), p[0]),
                     2 => (p[0], p[1], 0.0),
                     _ => (p[0], p[1], p[2]),
                 };
@@ -343,7 +368,7 @@ fn obj<T: Coord + ToF64>(levels: &[Grid<T>]) -> Result<String, String> {
     Ok(out)
 }
 
-fn csv<T>(levels: &[Polygon<T>], f: impl Fn(&T) -> String) -> String {
+fn csv<T>(m: usize, levels: &[Polygon<T>], f: impl Fn(&T) -> String) -> String {
     let dim = levels[0].points.first().map_or(0, Vec::len);
     let mut out = String::from("level,index,parameter");
     for c in 1..=dim {
@@ -352,7 +377,7 @@ fn csv<T>(levels: &[Polygon<T>], f: impl Fn(&T) -> String) -> String {
     out.push('\n');
     for (k, p) in levels.iter().enumerate() {
         for (i, q) in p.points.iter().enumerate() {
-            let _ = write!(out, "{k},{i},{}", parameter(k, i));
+            let _ = write!(out, "{k},{i},{}", parameter(m, k, i));
             for x in q {
                 let _ = write!(out, ",{}", f(x));
             }
@@ -363,6 +388,7 @@ fn csv<T>(levels: &[Polygon<T>], f: impl Fn(&T) -> String) -> String {
 }
 
 fn json<T>(
+    m: usize,
     info: &subdepth_core::request::SchemeInfo,
     closed: bool,
     levels: &[Polygon<T>],
@@ -378,7 +404,7 @@ fn json<T>(
                 .iter()
                 .map(|q| q.iter().map(&f).collect())
                 .collect();
-            let params: Vec<String> = (0..p.points.len()).map(|i| parameter(k, i)).collect();
+            let params: Vec<String> = (0..p.points.len()).map(|i| parameter(m, k, i)).collect();
             serde_json::json!({"level": k, "points": pts, "parameters": params})
         })
         .collect();
@@ -396,12 +422,12 @@ fn json<T>(
 
 /// Every level's control polygon over each other: 1-D points against their parameter, otherwise
 /// the first two coordinates. Coarse levels light, fine levels dark.
-fn svg(levels: &[Polygon<f64>], closed: bool) -> Result<String, String> {
+fn svg(m: usize, levels: &[Polygon<f64>], closed: bool) -> Result<String, String> {
     use plotters::prelude::*;
     let dim = levels[0].dim();
     let xy = |k: usize, i: usize, p: &[f64]| -> (f64, f64) {
         if dim == 1 {
-            (i as f64 / (1u64 << k.min(62)) as f64, p[0])
+            (i as f64 / scale(m, k), p[0])
         } else {
             (p[0], p[1])
         }
@@ -416,10 +442,7 @@ fn svg(levels: &[Polygon<f64>], closed: bool) -> Result<String, String> {
             .collect();
         if closed && !p.points.is_empty() {
             let first = if dim == 1 {
-                (
-                    p.points.len() as f64 / (1u64 << k.min(62)) as f64,
-                    p.points[0][0],
-                )
+                (p.points.len() as f64 / scale(m, k), p.points[0][0])
             } else {
                 l[0]
             };

@@ -12,7 +12,7 @@ use subdepth_core::verify::{
 use subdepth_core::worst_case::{worst_field, worst_polygon};
 
 use crate::args::SchemeArgs;
-use crate::output::{print_json, print_scheme};
+use crate::output::{print_json, print_scheme, rule_flags};
 
 /// Arguments of `verify`.
 #[derive(Args, Debug)]
@@ -76,16 +76,10 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
             .collect();
         let row = &report.surface[k0 - 1];
         let (j1, j2) = w.index();
-        let scheme_arg = info.name.as_ref().map_or_else(
-            || {
-                format!(
-                    "--a0 '{}' --a1 '{}'",
-                    info.a0.join(", "),
-                    info.a1.join(", ")
-                )
-            },
-            |n| format!("--scheme {n}"),
-        );
+        let scheme_arg = info
+            .name
+            .as_ref()
+            .map_or_else(|| rule_flags(&info), |n| format!("--scheme {n}"));
         let comments = [
             format!(
                 "worst-case closed grid for {scheme_arg}, k0 = {k0} (subdepth verify --surface): {} rows (blocks) of {} points",
@@ -113,13 +107,7 @@ pub(crate) fn run(a: &VerifyArgs) -> Result<(), String> {
             .map_or(a.k0, |c| c.comparison.k0);
         let (s, _) = req.scheme.resolve().map_err(|e| e.to_string())?;
         let w = worst_polygon(&s, k0).map_err(|e| e.to_string())?;
-        let name = info.name.clone().unwrap_or_else(|| {
-            format!(
-                "--a0 '{}' --a1 '{}'",
-                info.a0.join(", "),
-                info.a1.join(", ")
-            )
-        });
+        let name = info.name.clone().unwrap_or_else(|| rule_flags(&info));
         let row = &report.curve[k0 - 1];
         let comments = [
             format!("worst-case closed polygon for {name}, k0 = {k0} (subdepth verify)"),
