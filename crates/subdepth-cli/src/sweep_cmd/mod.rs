@@ -38,8 +38,17 @@ pub(crate) enum SweepFormat {
 #[derive(Args, Debug)]
 pub(crate) struct SweepArgs {
     /// A preset name (see `subdepth schemes`).
-    #[arg(long, conflicts_with_all = ["a0", "a1", "merge"])]
+    #[arg(long, conflicts_with_all = ["a0", "a1", "rules", "merge"])]
     pub(crate) scheme: Option<String>,
+    /// The m rules a0; a1; …; a_{m-1} of a scheme of any arity m ≥ 2 (semicolons between the
+    /// rules, commas inside), exact expressions in the parameters.
+    #[arg(
+        long,
+        conflicts_with_all = ["a0", "a1", "merge"],
+        allow_hyphen_values = true,
+        value_name = "A0; A1; ..."
+    )]
+    pub(crate) rules: Option<String>,
     /// A parameter: NAME=FROM:TO:STEP to sweep it (one or two), NAME=VALUE to fix it; repeatable.
     #[arg(
         long = "param",
@@ -182,12 +191,14 @@ fn compute(a: &SweepArgs) -> Result<Merged, String> {
         params: a.params.clone(),
         a0: a.a0.clone(),
         a1: a.a1.clone(),
-        rules: None,
+        rules: a.rules.clone(),
         pad: a.pad,
     }
     .spec()?;
-    if spec.scheme.is_none() && spec.a0.is_none() {
-        return Err("no scheme: give --scheme NAME or --a0/--a1 (or --merge FILES)".into());
+    if spec.scheme.is_none() && spec.a0.is_none() && spec.rules.is_none() {
+        return Err(
+            "no scheme: give --scheme NAME, --a0/--a1 or --rules (or --merge FILES)".into(),
+        );
     }
     let mut header = SweepHeader::new(&spec, a.k0, a.mode.into(), &a.beta, &a.eps, !a.no_bracket)
         .map_err(|e| e.to_string())?;

@@ -80,6 +80,12 @@ pub enum ExplainError {
         "explain writes C^[k0] and its 2^k0 residue classes out one by one: k0 must be between 1 and {MAX_EXPLAIN_K0} (got {0}); use `subdepth constants --k0 {0}` for the numbers alone"
     )]
     BadK0(usize),
+    /// A scheme of arity `m > 2`: the derivation is written for the binary rules `a0`, `a1`
+    /// (eqs. 3-15 with two rules, Theorem 1's `ã`).
+    #[error(
+        "explain writes the binary derivation (eqs. 3-15 with the two rules a0, a1 and Theorem 1's a~): a scheme of arity {0} is not explained; `subdepth constants` and `subdepth depth` compute its numbers"
+    )]
+    Arity(usize),
     /// β negative or ε not positive.
     #[error(transparent)]
     Depth(#[from] DepthError),
@@ -98,6 +104,9 @@ pub fn explain(
     beta: &BigRational,
     eps: &BigRational,
 ) -> Result<Explanation, ExplainError> {
+    if s.arity() != 2 {
+        return Err(ExplainError::Arity(s.arity()));
+    }
     if !(1..=MAX_EXPLAIN_K0).contains(&k0) {
         return Err(ExplainError::BadK0(k0));
     }

@@ -12,7 +12,7 @@ use crate::depth::{DepthError, Rounding, SoundTail, paper_depth};
 use crate::exact::Exact;
 use crate::expr::{format_exact, parse_value};
 use crate::presets::preset;
-use crate::rate::{RateBracket, rate_bracket};
+use crate::rate::{RateBracket, rate_bracket_of_arity};
 use crate::request::{ParamValue, RequestError, SchemeSpec};
 
 use super::{Axis, MAX_SAMPLES, MAX_SWEEP_NODES, Published, SWEEP_RATE_OPTIONS, SweepError};
@@ -27,6 +27,13 @@ pub struct SweepHeader {
     pub a0: Option<Vec<String>>,
     /// Hand-typed `a1`, if no preset.
     pub a1: Option<Vec<String>>,
+    /// The hand-typed rules `a_0 … a_{m−1}` of a scheme of any arity (expressions in the
+    /// parameters), if neither a preset nor `a0`/`a1`; absent from the JSON otherwise.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub rules: Option<Vec<Vec<String>>>,
     /// Pad the shorter hand-typed rule with zeros.
     pub pad: bool,
     /// Parameters held fixed, exactly.
@@ -130,7 +137,7 @@ impl SweepHeader {
                         .join(", ")
                 ),
                 Some(Ok(p)) => format!(
-                    " ({} has no parameter: sweep a hand-typed mask with --a0/--a1)",
+                    " ({} has no parameter: sweep a hand-typed mask with --a0/--a1 or --rules)",
                     p.name
                 ),
                 _ => String::new(),
@@ -169,6 +176,7 @@ impl SweepHeader {
             scheme: spec.scheme.clone(),
             a0: spec.a0.clone(),
             a1: spec.a1.clone(),
+            rules: spec.rules.clone(),
             pad: spec.pad,
             fixed,
             axes,
@@ -237,6 +245,7 @@ impl SweepHeader {
             params,
             a0: self.a0.clone(),
             a1: self.a1.clone(),
+            rules: self.rules.clone(),
             pad: self.pad,
             ..Default::default()
         })
@@ -292,9 +301,10 @@ impl SweepHeader {
                 }
             }
         };
-        let bracket = self
-            .bracket
-            .then(|| rate_bracket(&curve_mask(&s, self.mode), &norms, &SWEEP_RATE_OPTIONS));
+        let bracket = self.bracket.then(|| {
+            let mask = curve_mask(&s, self.mode);
+            rate_bracket_of_arity(&mask, s.arity(), &norms, &SWEEP_RATE_OPTIONS)
+        });
         let rate = if d.is_zero() {
             0.0
         } else {

@@ -69,12 +69,11 @@ pub(super) fn numerators(p: &Polygon<BigRational>) -> (Vec<BigInt>, BigInt) {
     (nums, den)
 }
 
-/// The level-`n` closed polygon with numerators `c` read at the level-`n + sh` vertices:
-/// numerators over `den · 2^sh`.
-fn upsampled(c: &[BigInt], sh: usize) -> Vec<BigInt> {
+/// The level-`n` closed polygon with numerators `c` read at the level-`n + sh` vertices of an
+/// m-ary refinement (`w = m^sh` per edge): numerators over `den · m^sh`.
+fn upsampled(c: &[BigInt], w: u64) -> Vec<BigInt> {
     let n = c.len();
-    let w = 1u64 << sh;
-    let mut out = Vec::with_capacity(n << sh);
+    let mut out = Vec::with_capacity(n * w as usize);
     for i in 0..n {
         let (a, b) = (&c[i], &c[(i + 1) % n]);
         for r in 0..w {
@@ -140,17 +139,20 @@ pub(super) fn rank_one_distance(
     gl: &Polygon<BigRational>,
     vn: &Polygon<BigRational>,
     vl: &Polygon<BigRational>,
+    m: usize,
     sh: usize,
 ) -> BigRational {
     let (gn, dgn) = numerators(gn);
     let (gl, dgl) = numerators(gl);
     let (vn, dvn) = numerators(vn);
     let (vl, dvl) = numerators(vl);
-    // G^L_a V^L_b − G^n(x_a) V^n(y_b) = (A P X − B Q Y) / (dgl dvl X), X = dgn dvn 4^sh.
-    let x: BigInt = (&dgn * &dvn) << (2 * sh);
+    // G^L_a V^L_b − G^n(x_a) V^n(y_b) = (A P X − B Q Y) / (dgl dvl X), X = dgn dvn (m^sh)².
+    // (The levels were refined, so `m^sh` points per edge fit in memory and in a u64.)
+    let w = (m as u64).pow(sh as u32);
+    let x: BigInt = &dgn * &dvn * BigInt::from(w) * BigInt::from(w);
     let y = &dgl * &dvl;
-    let gu = upsampled(&gn, sh);
-    let h = hull(vl.into_iter().zip(upsampled(&vn, sh)).collect());
+    let gu = upsampled(&gn, w);
+    let h = hull(vl.into_iter().zip(upsampled(&vn, w)).collect());
     let best = max_over_hull(gl.iter().zip(&gu), &h, &x, &y);
     BigRational::new(best, y * x)
 }
@@ -188,7 +190,7 @@ mod tests {
                     }
                 }
                 assert_eq!(
-                    rank_one_distance(&gl[n], &gl[3], &vl[n], &vl[3], sh),
+                    rank_one_distance(&gl[n], &gl[3], &vl[n], &vl[3], 2, sh),
                     brute,
                     "{name} n = {n}"
                 );

@@ -155,15 +155,16 @@ impl DepthReading {
     }
 }
 
-/// Points of level `l` of a polygon of `n0` points (closed: `n0 2^l`; open: `2(n − t)` per
-/// level), `None` when it overflows or an open polygon runs out of points.
-fn points_at(n0: usize, t: usize, closed: bool, l: u64) -> Option<usize> {
+/// Points of level `l` of a polygon of `n0` points refined by an m-ary scheme (closed:
+/// `n0 m^l`; open: `m (n − t)` per level), `None` when it overflows or an open polygon runs
+/// out of points.
+fn points_at(n0: usize, t: usize, m: usize, closed: bool, l: u64) -> Option<usize> {
     let mut n = n0;
     for _ in 0..l {
         n = if closed {
-            n.checked_mul(2)?
+            n.checked_mul(m)?
         } else if n > t {
-            2 * (n - t)
+            m.checked_mul(n - t)?
         } else {
             return None;
         };
@@ -196,11 +197,20 @@ pub(crate) fn measure_reading(
     let n0 = p.points.len();
     let fits = |l: u64| {
         (l as usize) <= crate::refine::MAX_LEVELS
-            && points_at(n0, s.t(), p.closed, l).is_some_and(|n| n <= cap)
+            && points_at(n0, s.t(), s.arity(), p.closed, l).is_some_and(|n| n <= cap)
     };
     if !fits(steps) {
-        if p.closed {
+        if p.closed && s.arity() == 2 {
             return windowed_reading(s, p, steps, eps);
+        }
+        if p.closed {
+            return DepthReading::not_measured(
+                steps,
+                format!(
+                    "the polygon would exceed {cap} points at level {steps} (--depth-points); the windowed lower bound is for binary schemes only (arity {})",
+                    s.arity()
+                ),
+            );
         }
         return DepthReading::not_measured(
             steps,
@@ -243,11 +253,27 @@ pub(crate) fn measure_surface_reading(
     cap: usize,
 ) -> DepthReading {
     let n0 = field.0.points.len().max(field.1.points.len());
-    let fits = |l: u64| l < 40 && n0.checked_shl(l as u32).is_some_and(|n| n <= cap);
+    let m = s.arity();
+    let fits = |l: u64| {
+        l < 40
+            && u32::try_from(l)
+                .ok()
+                .and_then(|l| m.checked_pow(l))
+                .and_then(|g| n0.checked_mul(g))
+                .is_some_and(|n| n <= cap)
+    };
     let Some(sum) = sum else {
         return DepthReading::not_measured(steps, "no sound F_k G_k < 1 bounds the tail".into());
     };
     if !fits(steps) {
+        if m != 2 {
+            return DepthReading::not_measured(
+                steps,
+                format!(
+                    "the field would exceed {cap} points per factor at level {steps}; the windowed lower bound is for binary schemes only (arity {m})"
+                ),
+            );
+        }
         return windowed_surface_reading(s, field, steps, eps);
     }
     let l = deepest_fitting(steps, fits);
@@ -261,7 +287,7 @@ pub(crate) fn measure_surface_reading(
     let dist = if n == l {
         BigRational::zero()
     } else {
-        rank_one_distance(&gl[n], &gl[l], &vl[n], &vl[l], l - n)
+        rank_one_distance(&gl[n], &gl[l], &vl[n], &vl[l], m, l - n)
     };
     let d1 = gl[l].diff_norm() * sup(&vl[l]);
     let d2 = sup(&gl[l]) * vl[l].diff_norm();

@@ -202,6 +202,7 @@ fn too_deep(steps: u64) -> Option<DepthReading> {
 /// is linear between them). With the sound tail `‖F^∞ − F^{n+L}‖∞ ≤ γ ‖Δf^m‖ Σ_{i≥n+L−m} s_i`
 /// (Theorem 1) from the last level `m` refined whole ([`SoundTail::sharp_tail`] on eight sound
 /// `D_k`), `‖F^∞ − F^n‖∞ ≥ E − tail`. It proves "refuted" or nothing: there is no upper end.
+/// Binary schemes only: for arity `m > 2` the reading is "not measured", saying so.
 ///
 /// ```
 /// use subdepth_core::{presets::preset, verify::{windowed_reading, ReadingMethod, Verdict}};
@@ -224,6 +225,9 @@ pub fn windowed_reading(
     }
     if p.dim() != 1 || !p.closed {
         return none("windows take a closed polygon in R^1");
+    }
+    if s.arity() != 2 {
+        return none("windows are written for binary schemes (arity 2)");
     }
     let t = s.t();
     let deepest = steps as usize + WINDOW_LEVELS;
@@ -302,6 +306,9 @@ pub fn windowed_surface_reading(
         return r;
     }
     let none = |why: &str| DepthReading::not_measured(steps, why.into());
+    if s.arity() != 2 {
+        return none("windows are written for binary schemes (arity 2)");
+    }
     let Ok(c) = surface_constants(s, Mode::Sound, 8) else {
         return none("no sound constants");
     };
