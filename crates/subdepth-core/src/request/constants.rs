@@ -5,7 +5,7 @@ use crate::constants::{
     Constants, ConstantsJob, CurveConstant, Mode, SurfaceConstant, Which, curve_mask,
 };
 use crate::job::Job;
-use crate::rate::{RateBracket, RateOptions, rate_bracket};
+use crate::rate::{RateBracket, RateOptions, rate_bracket_of_arity};
 
 use super::{DEFAULT_K0, RequestError, SchemeInfo, SchemeSpec};
 
@@ -105,8 +105,8 @@ impl ConstantsReport {
     /// Adds the rate bracket of the curve constants ([`crate::rate::rate_bracket`] with
     /// [`RateOptions::default`]): `ρ` of the mode's difference mask (eq. 4 in paper mode, eq. 7 in
     /// sound mode), below by periodic products of its class maps, above by
-    /// `min_{k ≤ K} D_k^{1/k}`. Leaves it `null` without curve constants, and for a scheme of
-    /// arity `m > 2` (the bracket's class maps are binary).
+    /// `min_{k ≤ K} D_k^{1/k}`; for a scheme of arity `m > 2` with its `m` class maps
+    /// ([`crate::rate::rate_bracket_of_arity`]). Leaves it `null` without curve constants.
     ///
     /// ```
     /// use subdepth_core::request::{ConstantsRequest, SchemeSpec};
@@ -123,13 +123,14 @@ impl ConstantsReport {
         if self.curve.is_empty() {
             return self;
         }
-        // The bracket's class maps are binary (`crate::rate`): none for arity m > 2.
-        let Some(s) = self.scheme.scheme().filter(|s| s.arity() == 2) else {
+        // The m class maps of the scheme's arity (`crate::rate::rate_bracket_of_arity`).
+        let Some(s) = self.scheme.scheme() else {
             return self;
         };
         let norms: Vec<_> = self.curve.iter().map(|c| c.d.0.clone()).collect();
-        self.rate = Some(rate_bracket(
+        self.rate = Some(rate_bracket_of_arity(
             &curve_mask(&s, self.mode),
+            s.arity(),
             &norms,
             &RateOptions::default(),
         ));
