@@ -1,5 +1,6 @@
 //! Issue 8's property: a sound depth is a theorem. For random open and closed curves and grids
-//! (closed per direction), every preset and random convergent masks, the depth that
+//! (closed per direction), every preset (of every arity: issue 12) and random convergent masks
+//! (binary, ternary and quaternary), the depth that
 //! `DepthRequest` reports (β measured from the input, wrap-around edges included) holds when
 //! the input is refined for real — periodically where closed — with a rigorous tail bound.
 //!
@@ -9,7 +10,9 @@
 //! `L > n` and measure `E = ‖F^L − F^n‖∞` at the level-`L` vertices that lie in the limit's
 //! domain (all of them in a closed direction; in an open one, with `t ≥ 1`, the level-`L`
 //! vertices up to index `n_L − 2t`, since the domain `[0, (n_k − 1)/2^k]` shrinks by
-//! `(2t − 1)/2^{k+1}` per level to `[0, (n_L − 2t)/2^L]`). With `T ≥ ‖F^∞ − F^L‖∞` the
+//! `(2t − 1)/2^{k+1}` per level to `[0, (n_L − 2t)/2^L]`; for arity `m`, vertices at `i/m^k`,
+//! the domain `[0, (n_L − m t/(m − 1))/m^L]`, up to index `n_L − ⌈m t/(m − 1)⌉`). With
+//! `T ≥ ‖F^∞ − F^L‖∞` the
 //! sound tail from level `L` (curves: `γ ‖Δf^L‖ Σ_j s_j`; surfaces: the sound surface factor at
 //! level `L`'s `‖Δ^1‖`, `‖Δ^2‖` times `Σ_j s_j` of `F_j G_j`), `‖F^∞ − F^n‖∞ ≥ E − T`, so the
 //! claim `‖F^∞ − F^n‖∞ ≤ ε` is refuted if `E − T > ε`: the test asserts it never is. It also
@@ -42,25 +45,28 @@ fn q(n: i64, d: i64) -> BigRational {
     BigRational::new(n.into(), d.into())
 }
 
-/// The rules over a common denominator `d`: `a_{e,m} = ints[e][m] / d`.
+/// The `m` rules over a common denominator `d`: `a_{e,j} = ints[e][j] / d`.
 struct IntRules {
-    ints: [Vec<BigInt>; 2],
+    ints: Vec<Vec<BigInt>>,
     d: BigInt,
     t: usize,
+    /// The arity `m` (number of rules).
+    m: usize,
 }
 
 fn int_rules(s: &Scheme) -> IntRules {
     use num_integer::Integer;
     let d = s
-        .a0()
+        .rules()
         .iter()
-        .chain(s.a1())
+        .flatten()
         .fold(BigInt::one(), |l, x| l.lcm(x.denom()));
-    let conv = |r: &[BigRational]| r.iter().map(|x| x.numer() * (&d / x.denom())).collect();
+    let conv = |r: &Vec<BigRational>| r.iter().map(|x| x.numer() * (&d / x.denom())).collect();
     IntRules {
-        ints: [conv(s.a0()), conv(s.a1())],
+        ints: s.rules().iter().map(conv).collect(),
         d,
         t: s.t(),
+        m: s.arity(),
     }
 }
 
@@ -75,7 +81,7 @@ fn step(r: &IntRules, v: &[BigInt], closed: bool) -> Option<Vec<BigInt>> {
     } else {
         return None;
     };
-    let mut out = Vec::with_capacity(2 * m);
+    let mut out = Vec::with_capacity(r.m * m);
     for i in 0..m {
         for rule in &r.ints {
             let mut acc = BigInt::zero();
@@ -88,12 +94,12 @@ fn step(r: &IntRules, v: &[BigInt], closed: bool) -> Option<Vec<BigInt>> {
     Some(out)
 }
 
-/// Length of a direction after one step.
-fn next_len(n: usize, t: usize, closed: bool) -> Option<usize> {
+/// Length of a direction after one step of an m-ary scheme: `m n` closed, `m (n − t)` open.
+fn next_len(n: usize, t: usize, m: usize, closed: bool) -> Option<usize> {
     if closed {
-        Some(2 * n)
+        Some(m * n)
     } else if n > t {
-        Some(2 * (n - t))
+        Some(m * (n - t))
     } else {
         None
     }
@@ -120,7 +126,7 @@ fn refine_grid(r: &IntRules, g: &Level, wrap: (bool, bool), curve: bool) -> Opti
     }
     // Along i (within each column).
     let c2 = h[0].len();
-    let r2 = next_len(rows, r.t, wrap.0)?;
+    let r2 = next_len(rows, r.t, r.m, wrap.0)?;
     let mut out = vec![vec![BigInt::zero(); c2]; r2];
     for j in 0..c2 {
         let col: Vec<BigInt> = h.iter().map(|row| row[j].clone()).collect();
@@ -163,11 +169,18 @@ fn diff_norms(l: &Level, wrap: (bool, bool)) -> [BigRational; 2] {
     ]
 }
 
-/// Interpolation of a coarse direction of length `n` at fine index `m` (`sh` levels finer):
-/// `(i0, w0, i1, w1)` with integer weights over `2^sh`, or `None` outside the coarse polygon.
-fn interp(m: usize, sh: usize, n: usize, wrap: bool) -> Option<(usize, i64, usize, i64)> {
-    let (i, r) = (m >> sh, (m & ((1 << sh) - 1)) as i64);
-    let w = 1i64 << sh;
+/// Interpolation of a coarse direction of length `n` at fine index `big` (`sh` levels finer,
+/// arity `m`): `(i0, w0, i1, w1)` with integer weights over `m^sh`, or `None` outside the
+/// coarse polygon.
+fn interp(
+    big: usize,
+    m: usize,
+    sh: usize,
+    n: usize,
+    wrap: bool,
+) -> Option<(usize, i64, usize, i64)> {
+    let w = (m as i64).pow(sh as u32);
+    let (i, r) = (big / w as usize, (big % w as usize) as i64);
     if wrap {
         return Some((i % n, w - r, (i + 1) % n, r));
     }
@@ -181,15 +194,17 @@ fn interp(m: usize, sh: usize, n: usize, wrap: bool) -> Option<(usize, i64, usiz
 fn error_in_domain(
     coarse: &Level,
     fine: &Level,
+    m: usize,
     sh: usize,
     wrap: (bool, bool),
     t: usize,
     curve: bool,
 ) -> BigRational {
-    let in_domain = |m: usize, n_fine: usize, w: bool| w || (t >= 1 && m + 2 * t <= n_fine);
+    let lost = (m * t).div_ceil(m - 1);
+    let in_domain = |x: usize, n_fine: usize, w: bool| w || (t >= 1 && x + lost <= n_fine);
     let (fr, fc) = (fine.v.len(), fine.v[0].len());
     let (cr, cc) = (coarse.v.len(), coarse.v[0].len());
-    let scale_den = BigInt::from(1u64) << (if curve { sh } else { 2 * sh });
+    let scale_den = num_traits::pow(BigInt::from(m), if curve { sh } else { 2 * sh });
     // F^n = Σ w x / (den_n 2^{sh or 2 sh}); F^L = y / den_L. Compare over den_L · 2^…:
     // den_L = den_n · ratio.
     let ratio = &fine.den / &coarse.den;
@@ -201,14 +216,14 @@ fn error_in_domain(
             if !in_domain(a, fr, wrap.0) {
                 continue;
             }
-            interp(a, sh, cr, wrap.0)
+            interp(a, m, sh, cr, wrap.0)
         };
         let Some((i0, u0, i1, u1)) = wi else { continue };
         for b in 0..fc {
             if !in_domain(b, fc, wrap.1) {
                 continue;
             }
-            let Some((j0, v0, j1, v1)) = interp(b, sh, cc, wrap.1) else {
+            let Some((j0, v0, j1, v1)) = interp(b, m, sh, cc, wrap.1) else {
                 continue;
             };
             let mut s = BigInt::zero();
@@ -365,8 +380,12 @@ fn check(scheme: &Scheme, spec: SchemeSpec, input: &Input) -> Result<usize, Test
     loop {
         let last = levels.last().unwrap();
         let (m, n) = (last.v.len(), last.v[0].len());
-        let nm = if curve { Some(1) } else { next_len(m, r.t, wi) };
-        let (Some(nm), Some(nn)) = (nm, next_len(n, r.t, wj)) else {
+        let nm = if curve {
+            Some(1)
+        } else {
+            next_len(m, r.t, r.m, wi)
+        };
+        let (Some(nm), Some(nn)) = (nm, next_len(n, r.t, r.m, wj)) else {
             break;
         };
         if nm * nn > budget || levels.len() > 24 {
@@ -392,7 +411,7 @@ fn check(scheme: &Scheme, spec: SchemeSpec, input: &Input) -> Result<usize, Test
             continue;
         }
         let e = subdepth_core::expr::parse_value(e).unwrap();
-        let err = error_in_domain(&levels[n], fine, l - n, (wi, wj), r.t, curve);
+        let err = error_in_domain(&levels[n], fine, r.m, l - n, (wi, wj), r.t, curve);
         let lower = &err - &tail;
         prop_assert!(
             lower <= e,
@@ -421,6 +440,12 @@ fn preset_spec(name: &str) -> (Scheme, SchemeSpec) {
 }
 
 fn mask_spec(s: &Scheme) -> SchemeSpec {
+    if s.arity() > 2 {
+        return SchemeSpec {
+            rules: Some(s.exact_rule_strings()),
+            ..Default::default()
+        };
+    }
     SchemeSpec {
         a0: Some(s.a0().iter().map(format_exact).collect()),
         a1: Some(s.a1().iter().map(format_exact).collect()),
@@ -439,9 +464,14 @@ fn ramp(rows: usize, cols: usize, a: i64, b: i64, noise: &[i64]) -> Vec<Vec<i64>
         .collect()
 }
 
-/// The smallest length an open direction needs to keep refining: `2t + 1` (then `2t + 2`, …).
-fn min_len(t: usize, closed: bool) -> usize {
-    if closed { 3 } else { 2 * t + 1 }
+/// The smallest length an open direction of an m-ary scheme needs to keep refining:
+/// `⌈m t/(m − 1)⌉ + 1` (binary `2t + 1`; then one more, …).
+fn min_len(t: usize, m: usize, closed: bool) -> usize {
+    if closed {
+        3
+    } else {
+        (m * t).div_ceil(m - 1) + 1
+    }
 }
 
 const CLOSURES: [Closure; 4] = [Closure::None, Closure::Rows, Closure::Cols, Closure::Both];

@@ -8,12 +8,14 @@ use super::*;
 #[test]
 fn every_preset_and_closure_holds_on_refined_ramps() {
     let mut checked = 0;
+    let mut checked_mary = 0;
     for p in PRESETS {
+        let before = checked;
         let (s, spec) = preset_spec(p.name);
-        let t = s.t();
+        let (t, m) = (s.t(), s.arity());
         for c in CLOSURES {
-            let rows = min_len(t, c.wraps_i()).max(4);
-            let cols = min_len(t, c.wraps_j()).max(4);
+            let rows = min_len(t, m, c.wraps_i()).max(4);
+            let cols = min_len(t, m, c.wraps_j()).max(4);
             let input = Input {
                 values: ramp(rows, cols, 3, -2, &[0, 1, -1, 2]),
                 den: 4,
@@ -23,7 +25,7 @@ fn every_preset_and_closure_holds_on_refined_ramps() {
             checked += check(&s, spec.clone(), &input).unwrap();
         }
         for c in [Closure::None, Closure::Both] {
-            let n = min_len(t, c == Closure::Both).max(6);
+            let n = min_len(t, m, c == Closure::Both).max(6);
             let input = Input {
                 values: ramp(1, n, 0, 5, &[0, 2, -1]),
                 den: 8,
@@ -32,8 +34,16 @@ fn every_preset_and_closure_holds_on_refined_ramps() {
             };
             checked += check(&s, spec.clone(), &input).unwrap();
         }
+        if m > 2 {
+            checked_mary += checked - before;
+        }
     }
     assert!(checked >= 60, "only {checked} claims were refinable");
+    // The ternary and quaternary presets (issue 12) are checked too, not only listed.
+    assert!(
+        checked_mary >= 20,
+        "only {checked_mary} claims of arity m > 2 were refinable"
+    );
 }
 
 /// The check is sharp enough to have caught issue 8: measured as open (β without the wrap edge)
@@ -66,26 +76,25 @@ fn the_check_refutes_the_open_measurement_of_a_closed_grid() {
     .unwrap();
     let tail = sound_surface_factor(&s, &dn[0], &dn[1]) * sum;
     // Every column is the same, so the 3 kept columns (read periodically) give the whole error.
-    let err = error_in_domain(&levels[9], &levels[l], l - 9, (true, true), r.t, false);
+    let err = error_in_domain(&levels[9], &levels[l], 2, l - 9, (true, true), r.t, false);
     assert!(err - tail > q(1, 1000), "depth 9 would not be refuted");
 }
 
+/// A random mask of arity 2, 3 or 4 (issue 12), each rule summing to 1.
 fn random_scheme() -> impl Strategy<Value = Scheme> {
-    (1usize..4)
-        .prop_flat_map(|t| {
-            (
-                proptest::collection::vec(-3i64..10, t),
-                proptest::collection::vec(-3i64..10, t),
-            )
+    (2usize..=4, 1usize..4)
+        .prop_flat_map(|(m, t)| {
+            proptest::collection::vec(proptest::collection::vec(-3i64..10, t), m)
         })
-        .prop_map(|(r0, r1)| {
-            let mk = |r: Vec<i64>| {
+        .prop_map(|rules| {
+            let mk = |r: &Vec<i64>| {
                 let mut v: Vec<BigRational> = r.iter().map(|&x| q(x, 16)).collect();
                 let s: BigRational = v.iter().sum();
                 v.push(BigRational::one() - s);
                 v
             };
-            Scheme::new(mk(r0), mk(r1), subdepth_core::Pad::Refuse).unwrap()
+            let rules: Vec<Vec<BigRational>> = rules.iter().map(mk).collect();
+            Scheme::from_rule_vecs(rules, subdepth_core::Pad::Refuse).unwrap()
         })
 }
 
@@ -118,7 +127,7 @@ fn any_scheme(curve: bool) -> impl Strategy<Value = (Scheme, SchemeSpec)> {
     ]
 }
 
-fn any_input(t: usize, curve: bool) -> impl Strategy<Value = Input> {
+fn any_input(t: usize, m: usize, curve: bool) -> impl Strategy<Value = Input> {
     (
         0..4usize,
         0..3usize,
@@ -139,8 +148,8 @@ fn any_input(t: usize, curve: bool) -> impl Strategy<Value = Input> {
             } else {
                 (closure.wraps_i(), closure.wraps_j())
             };
-            let rows = if curve { 1 } else { min_len(t, wi) + er };
-            let cols = min_len(t, wj) + ec + if curve { 3 } else { 0 };
+            let rows = if curve { 1 } else { min_len(t, m, wi) + er };
+            let cols = min_len(t, m, wj) + ec + if curve { 3 } else { 0 };
             Input {
                 values: ramp(rows, cols, a, b, &noise),
                 den,
@@ -156,8 +165,8 @@ proptest! {
     #[test]
     fn sound_curve_depths_hold_when_refined(
         (s, spec, input) in any_scheme(true).prop_flat_map(|(s, spec)| {
-            let t = s.t();
-            (Just(s), Just(spec), any_input(t, true))
+            let (t, m) = (s.t(), s.arity());
+            (Just(s), Just(spec), any_input(t, m, true))
         })
     ) {
         check(&s, spec, &input)?;
@@ -166,8 +175,8 @@ proptest! {
     #[test]
     fn sound_surface_depths_hold_when_refined(
         (s, spec, input) in any_scheme(false).prop_flat_map(|(s, spec)| {
-            let t = s.t();
-            (Just(s), Just(spec), any_input(t, false))
+            let (t, m) = (s.t(), s.arity());
+            (Just(s), Just(spec), any_input(t, m, false))
         })
     ) {
         check(&s, spec, &input)?;
