@@ -132,7 +132,22 @@ struct Curve {
 }
 
 fn curves(a: &PlotArgs, eps: &[String], xs: &[f64]) -> Result<Vec<Curve>, String> {
+    let arity = a
+        .scheme
+        .spec()?
+        .resolve()
+        .map_err(|e| e.to_string())?
+        .0
+        .arity();
     let modes: Vec<Mode> = match a.mode {
+        // Paper-mode depth exists for binary schemes only (the ternary paper's γ is not
+        // readable): both modes of an m-ary scheme plot the sound lines, and say so.
+        PlotMode::Both if arity > 2 => {
+            eprintln!(
+                "note: paper-mode depth is not available for arity {arity}: plotting the sound lines only"
+            );
+            vec![Mode::Sound]
+        }
         PlotMode::Both => vec![Mode::Sound, Mode::Paper],
         PlotMode::Sound => vec![Mode::Sound],
         PlotMode::Paper => vec![Mode::Paper],

@@ -281,3 +281,37 @@ fn explain_refuses_an_m_ary_scheme_naming_its_arity() {
     assert_eq!(code, 2);
     assert!(err.contains("arity 3"), "{err}");
 }
+
+#[test]
+fn verify_caps_k0_per_arity_and_says_so() {
+    // 3^10 ≤ 2^16 < 3^11: the worst-case polygon of row 11 would grow by 3^11.
+    let (code, _, err) = run(&["verify", "--scheme", "ternary2", "--k0", "11"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("at most 10 for arity 3 (got 11)"), "{err}");
+}
+
+#[test]
+fn plot_of_a_ternary_scheme_draws_the_sound_lines_and_says_why_not_paper() {
+    let path = tmp_path("hids4.svg");
+    let (code, _, err) = run(&[
+        "plot",
+        "--scheme",
+        "hids4",
+        "--k0",
+        "2",
+        "--beta",
+        "1/10",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("paper-mode depth is not available for arity 3"),
+        "{err}"
+    );
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("<polyline"),
+        "{svg}"
+    );
+}

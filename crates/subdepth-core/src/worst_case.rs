@@ -31,7 +31,7 @@
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
-use crate::constants::{ConstantsError, check_k0};
+use crate::constants::{ConstantsError, check_k0_for};
 use crate::convolution::{NormsJob, class_coefficients};
 use crate::difference::{eq7_d_mask, eq7_f_mask};
 use crate::exact::Exact;
@@ -213,13 +213,20 @@ fn worst_sequence(
     }
 }
 
-/// Checks `k0` for the worst-case inputs of `s` ([`check_k0`], then [`max_worst_k0`] of its
+/// Checks `k0` for the worst-case inputs of `s` ([`check_k0_for`], then [`max_worst_k0`] of its
 /// arity) and returns the arity.
 fn check_worst_k0(s: &Scheme, k0: usize) -> Result<usize, ConstantsError> {
-    check_k0(k0)?;
     let m = s.arity();
+    check_k0_for(k0, m)?;
     if k0 > max_worst_k0(m) {
-        return Err(ConstantsError::BadK0(k0));
+        if m == 2 {
+            return Err(ConstantsError::BadK0(k0));
+        }
+        return Err(ConstantsError::BadK0Arity {
+            k0,
+            arity: m,
+            max: max_worst_k0(m),
+        });
     }
     Ok(m)
 }

@@ -37,7 +37,7 @@
 use num_rational::BigRational;
 use num_traits::Zero;
 
-use crate::constants::{ConstantsError, check_k0};
+use crate::constants::{ConstantsError, check_k0_for};
 use crate::depth::DepthError;
 use crate::geometry::Geometry;
 use crate::refine::RefineError;
@@ -97,6 +97,19 @@ pub enum VerifyError {
     /// A depth that [`crate::depth`] refuses to report (too deep).
     #[error(transparent)]
     Depth(#[from] DepthError),
+    /// A `k0` above [`crate::worst_case::max_worst_k0`] for a scheme of arity `m > 2`: the
+    /// worst-case polygon of row `k0` is refined to `m^{k0}` times its length.
+    #[error(
+        "verify refines a worst-case polygon k0 times, growing it by {arity}^k0: k0 must be at most {max} for arity {arity} (got {k0}); `subdepth constants` computes the constants further"
+    )]
+    WorstK0 {
+        /// The largest k0 asked for.
+        k0: usize,
+        /// The scheme's arity `m`.
+        arity: usize,
+        /// [`crate::worst_case::max_worst_k0`]`(m)`.
+        max: usize,
+    },
 }
 
 /// `num / den`, or 0 for a zero `den` (a constant polygon attains nothing).
@@ -152,7 +165,16 @@ pub fn verify(
     beta_eps: Option<(&BigRational, &BigRational)>,
     depth_points: usize,
 ) -> Result<VerifyReport, VerifyError> {
-    check_k0(k_max)?;
+    let m = s.arity();
+    check_k0_for(k_max, m)?;
+    let max = crate::worst_case::max_worst_k0(m);
+    if m > 2 && k_max > max {
+        return Err(VerifyError::WorstK0 {
+            k0: k_max,
+            arity: m,
+            max,
+        });
+    }
     let curve = verify_curves(s, k_max)?;
     let surface = geometry == Geometry::Surface;
     let surfaces = if surface {
