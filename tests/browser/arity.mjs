@@ -36,7 +36,7 @@ const exact = (rows) => rows.map((c) => c.D.exact);
 await attempt("ternary preset by permalink", async () => {
   const page = await open("scheme=ternary2&K=8");
   const s = await until(page, (s) => done(s) && s.constants?.curve?.length === 8, 30000, "8 rows");
-  check("the permalink's scheme is ternary", s.constants.scheme.arity === 3 && s.constants.scheme.rules?.length === 3, JSON.stringify(s.constants.scheme));
+  check("the permalink's scheme is the ternary preset", s.constants.scheme.name === "ternary2" && s.constants.scheme.arity === 3 && s.constants.scheme.rules?.length === 3, JSON.stringify(s.constants.scheme));
   const h = await hook(page, s.request);
   check("state() equals constants() for the same request", JSON.stringify(exact(s.constants.curve)) === JSON.stringify(exact(h.curve)), JSON.stringify([exact(s.constants.curve), exact(h.curve)]));
   const want = [1, 2, 3, 4, 5, 6, 7, 8].map((k) => `1/${3 ** k}`);
@@ -65,7 +65,7 @@ await attempt("arity selector and rule errors, by input events", async () => {
   await sleep(200);
   await click(page, "arity-4");
   let s = await until(page, (s) => done(s) && s.constants?.scheme?.arity === 4, 30000, "a quaternary scheme");
-  check("choosing m = 4 loads a quaternary scheme with four rules", s.constants.scheme.rules.length === 4 && s.widgets["a3[0]"] !== undefined, JSON.stringify(s.constants.scheme));
+  check("choosing m = 4 loads a quaternary preset with four rules", !!s.constants.scheme.name && s.constants.scheme.rules.length === 4 && s.widgets["a3[0]"] !== undefined, JSON.stringify(s.constants.scheme));
   const h = await hook(page, s.request);
   check("quaternary: state() equals constants()", JSON.stringify(exact(s.constants.curve)) === JSON.stringify(exact(h.curve)), JSON.stringify(exact(s.constants.curve)));
   await page.screenshot({ path: path.join(artifacts, "arity-quaternary.png") });

@@ -4,7 +4,7 @@
 
 use subdepth_core::exact::to_f64;
 use subdepth_core::expr::parse_value;
-use subdepth_core::presets::PRESETS;
+use subdepth_core::presets::all_presets;
 
 use crate::app::CalcApp;
 use crate::help::{Topic, symbol_label};
@@ -12,8 +12,7 @@ use crate::widgets::{mark_error, message_slot, place};
 
 /// The slider range of a parameter: the preset's metadata, else −1..1.
 pub fn param_range(preset: Option<&str>, name: &str) -> (f64, f64) {
-    PRESETS
-        .iter()
+    all_presets()
         .find(|p| Some(p.name) == preset)
         .and_then(|p| p.params.iter().find(|q| q.name == name))
         .and_then(|q| {
@@ -70,7 +69,7 @@ impl CalcApp {
                 .selected_text(shown)
                 .width(170.0)
                 .show_ui(ui, |ui| {
-                    for p in PRESETS {
+                    for p in all_presets() {
                         let text = match p.arity() {
                             2 => p.name.to_string(),
                             m => format!("{} (m = {m})", p.name),
@@ -93,7 +92,7 @@ impl CalcApp {
                 .add_enabled(edited, egui::Button::new("Revert"))
                 .on_hover_text("Load the preset's rules again");
             if revert.clicked()
-                && let Some(p) = PRESETS.iter().find(|p| Some(p.name) == named.as_deref())
+                && let Some(p) = all_presets().find(|p| Some(p.name) == named.as_deref())
             {
                 let params = self.settings.params.clone();
                 self.settings.load_preset(p);
@@ -101,7 +100,7 @@ impl CalcApp {
             }
         });
         // The preset's description stays while its rules are edited (same rows, same place).
-        let preset = PRESETS.iter().find(|p| Some(p.name) == named.as_deref());
+        let preset = all_presets().find(|p| Some(p.name) == named.as_deref());
         let about = preset.map(|p| format!("{} — {}", p.title, p.source));
         message_slot(ui, 2, about.as_deref().map(|t| (t, false)));
         if let Some(p) = preset

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use subdepth_core::Mode;
 use subdepth_core::constants::{MAX_K0, max_k0};
-use subdepth_core::presets::{PRESETS, Preset, preset};
+use subdepth_core::presets::{Preset, all_presets, preset};
 use subdepth_core::request::{ConstantsRequest, ParamValue, SchemeSpec};
 use subdepth_core::request::{DepthRequest, PolygonInput};
 
@@ -188,8 +188,7 @@ impl Settings {
 
     /// The preset named in [`Settings::preset`], if its rules are still untouched.
     pub fn active_preset(&self) -> Option<&'static Preset> {
-        let p = PRESETS
-            .iter()
+        let p = all_presets()
             .find(|p| Some(p.name) == self.preset.as_deref())?;
         let same =
             |a: &[&str], b: &[String]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y);
@@ -230,7 +229,7 @@ impl Settings {
         let first = if m == 2 {
             preset(DEFAULT_PRESET).ok()
         } else {
-            PRESETS.iter().find(|p| p.arity() == m)
+            all_presets().find(|p| p.arity() == m)
         };
         if let Some(p) = first {
             self.load_preset(p);
@@ -517,6 +516,16 @@ mod tests {
         let (t, problems) = Settings::from_fragment(&format!("#{f}"));
         assert!(problems.is_empty(), "{problems:?}");
         assert_eq!(t, s);
+    }
+
+    #[test]
+    fn every_preset_loads_untouched() {
+        for p in all_presets() {
+            let (s, problems) = Settings::from_fragment(&format!("scheme={}", p.name));
+            assert!(problems.is_empty(), "{}: {problems:?}", p.name);
+            assert_eq!(s.active_preset().map(|q| q.name), Some(p.name), "{}", p.name);
+            assert_eq!(s.arity(), p.arity(), "{}", p.name);
+        }
     }
 
     #[test]
