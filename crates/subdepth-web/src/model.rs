@@ -188,8 +188,7 @@ impl Settings {
 
     /// The preset named in [`Settings::preset`], if its rules are still untouched.
     pub fn active_preset(&self) -> Option<&'static Preset> {
-        let p = all_presets()
-            .find(|p| Some(p.name) == self.preset.as_deref())?;
+        let p = all_presets().find(|p| Some(p.name) == self.preset.as_deref())?;
         let same =
             |a: &[&str], b: &[String]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y);
         let rules = self.rules();
@@ -523,7 +522,12 @@ mod tests {
         for p in all_presets() {
             let (s, problems) = Settings::from_fragment(&format!("scheme={}", p.name));
             assert!(problems.is_empty(), "{}: {problems:?}", p.name);
-            assert_eq!(s.active_preset().map(|q| q.name), Some(p.name), "{}", p.name);
+            assert_eq!(
+                s.active_preset().map(|q| q.name),
+                Some(p.name),
+                "{}",
+                p.name
+            );
             assert_eq!(s.arity(), p.arity(), "{}", p.name);
         }
     }

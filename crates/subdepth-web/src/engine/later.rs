@@ -167,7 +167,8 @@ impl Engine {
     /// The browser compiles a wasm function when it is first called; without this, that cost
     /// (tens of milliseconds for the decoders of the rows and parts) lands in the polls of the
     /// user's first long computation and stalls its frames. [`Engine::new`] calls it in the
-    /// browser, while the page loads. Returns whether the small walk's constants came out.
+    /// browser, while the page loads. Returns whether the small walk's constants and sound
+    /// depth table came out and read back from their JSON unchanged.
     ///
     /// ```
     /// assert!(subdepth_web::engine::Engine::warm_up());
@@ -186,7 +187,7 @@ impl Engine {
         };
         let depth = |mode: &str| {
             serde_json::from_str::<subdepth_core::depth_request::DepthRequest>(&format!(
-                r#"{{"scheme": "chaikin", "k0": {k}, "mode": "{mode}"}}"#
+                r#"{{"scheme": "chaikin", "k0": {k}, "mode": "{mode}", "beta": "1/10", "eps": ["1e-3", "1e-6"]}}"#
             ))
         };
         e.submit(EngineRequest::Constants(c));
@@ -201,7 +202,35 @@ impl Engine {
             }
             e.poll();
         }
+        // The walk above ends in merged parts, so the page has not yet read a constants report
+        // or a depth table streamed as partial rows (a long walk's first rows): read both
+        // through the same JSON once.
+        let outputs: Vec<JobOutput> = [
+            JobKind::Constants,
+            JobKind::Depth(subdepth_core::Mode::Sound),
+        ]
+        .iter()
+        .filter_map(|&k| match e.state(k) {
+            JobState::Done(o) => Some(o.clone()),
+            _ => None,
+        })
+        .collect();
+        let updates: Vec<crate::worker::Update> = outputs
+            .iter()
+            .cloned()
+            .map(|o| crate::worker::Update {
+                kind: JobKind::Constants,
+                id: 0,
+                state: crate::worker::WireState::Running {
+                    fraction: 0.5,
+                    partial: Some(o),
+                },
+            })
+            .collect();
+        let read = serde_json::to_string(&updates)
+            .ok()
+            .and_then(|t| serde_json::from_str::<Vec<crate::worker::Update>>(&t).ok());
         super::reset_poll_stats();
-        matches!(e.state(JobKind::Constants), JobState::Done(_))
+        outputs.len() == 2 && read.is_some_and(|r| r == updates)
     }
 }
