@@ -52,7 +52,8 @@ fn chaikin_k0_2_matches_the_slow_reference() {
 /// reference's, and the marked classes are exactly those with the largest sum.
 #[test]
 fn every_preset_matches_the_slow_reference() {
-    for p in PRESETS {
+    // The derivation is written for binary schemes (m-ary ones are refused by arity).
+    for p in PRESETS.iter().filter(|p| p.arity() == 2) {
         let s = p.scheme::<&str>(&[]).unwrap();
         for mode in [Mode::Sound, Mode::Paper] {
             let e = explain(p.name, mode, 4);

@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use subdepth_core::Mode;
 use subdepth_core::constants::{curve_constants, curve_mask};
 use subdepth_core::presets::{PRESETS, preset};
-use subdepth_core::rate::{RateOptions, rate_bracket};
+use subdepth_core::rate::{RateOptions, rate_bracket, rate_bracket_of_arity};
 use subdepth_core::refine::refine;
 use subdepth_core::worst_case::worst_polygon;
 use subdepth_tests::sup_reference_levels;
@@ -44,8 +44,10 @@ fn lower_bound_is_below_real_growth() {
             .into_iter()
             .map(|c| c.d.0)
             .collect();
-        let b = rate_bracket(
+        // Every arity: the bracket of the scheme's own m class maps.
+        let b = rate_bracket_of_arity(
             &curve_mask(&s, Mode::Sound),
+            s.arity(),
             &norms,
             &RateOptions::default(),
         );

@@ -39,7 +39,7 @@ fn ternary_2point() -> MaryScheme {
 
 #[test]
 fn binary_presets_give_the_binary_numbers_in_both_modes() {
-    for p in PRESETS {
+    for p in PRESETS.iter().filter(|p| p.arity() == 2) {
         let s = p.scheme::<&str>(&[]).unwrap();
         let m = binary(&s);
         assert_eq!(difference_mask(&m).unwrap(), eq7_d_mask(&s), "{}", p.name);

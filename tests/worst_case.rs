@@ -67,7 +67,8 @@ fn attained_ratio(s: &Scheme, k: usize, r: u64) -> BigRational {
 
 #[test]
 fn every_preset_attains_its_sound_constants() {
-    for p in PRESETS {
+    // The binary reference refinement (m-ary presets: tests/mary_soundness.rs).
+    for p in PRESETS.iter().filter(|p| p.arity() == 2) {
         let s = p.scheme::<&str>(&[]).unwrap();
         for c in curve_constants(&s, Mode::Sound, 6).unwrap() {
             assert_eq!(

@@ -221,6 +221,18 @@ mod tests {
     fn classes_agree_with_the_walk() {
         for p in crate::presets::PRESETS {
             let s = p.scheme::<&str>(&[]).unwrap();
+            if s.arity() > 2 {
+                // The derivation is binary: an m-ary preset is refused, naming its arity.
+                let e = ExplainRequest {
+                    scheme: SchemeSpec {
+                        scheme: Some(p.name.into()),
+                        ..Default::default()
+                    },
+                    ..Default::default()
+                };
+                assert_eq!(e.run().unwrap_err(), ExplainError::Arity(s.arity()));
+                continue;
+            }
             for mode in [Mode::Paper, Mode::Sound] {
                 let walk = curve_constants(&s, mode, MAX_EXPLAIN_K0).unwrap();
                 for k0 in 1..=MAX_EXPLAIN_K0 {
