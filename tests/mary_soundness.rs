@@ -6,6 +6,9 @@
 //! - for m = 3, 4 every sound `D_k` is attained by the core's worst-case polygon refined exactly
 //!   (the ratio `‖Δf^k‖ / ‖Δf^0‖` equals the reference's `D_k`), every sound `F_k G_k` by the
 //!   core's worst field, and random polygons (open and closed) never exceed `D_k`;
+//! - the measurements of real m-ary refinements keep Theorem 1 (`‖F^{k+1} − F^k‖ ≤ γ ‖Δf^k‖`,
+//!   with the parameters `i / m^k`), for curves and grids, and their limit enclosures are
+//!   ordered;
 //! - the ternary 2-point interpolating scheme `1, 0; 2/3, 1/3; 1/3, 2/3` has `D_k = 3^{-k}`
 //!   (it inserts points on the segments, so every difference is a third of its parent).
 
@@ -13,6 +16,7 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Zero};
 use proptest::prelude::*;
+use subdepth_core::measure::{measure_curve, measure_surface};
 use subdepth_core::refine::{Closure, Grid, Polygon, refine, refine_grid};
 use subdepth_core::worst_case::{worst_field, worst_polygon};
 use subdepth_core::{Pad, Scheme};
@@ -162,6 +166,34 @@ proptest! {
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 10, ..ProptestConfig::default() })]
+
+    /// Theorem 1 on real m-ary refinements: every measured step `‖F^{k+1} − F^k‖∞` (at the
+    /// level-`k+1` vertices, parameters `i / m^{k+1}`) is at most `γ ‖Δf^k‖∞`, open or closed,
+    /// curves and grids; the limit enclosures are ordered.
+    #[test]
+    fn measured_m_ary_steps_keep_theorem_1(
+        rs in (3usize..=4).prop_flat_map(|m| rules(m, 3, 8)),
+        closed in any::<bool>(),
+        seed in proptest::collection::vec(-9i64..=9, 16),
+    ) {
+        let (s, _) = both(rs);
+        let n = if closed { 4 } else { 12 };
+        let f: Vec<BigRational> = (0..n).map(|i| r(seed[i], 1)).collect();
+        let levels = refine(&s, &curve(&f, closed), 3).unwrap();
+        let m = measure_curve(&s, &levels);
+        prop_assert!(m.theorem1_violations().is_empty(), "{:?}", m.levels);
+        for l in &m.levels {
+            if let (Some(lo), Some(hi)) = (&l.limit_lower, &l.limit_upper) {
+                prop_assert!(lo.0 <= hi.0);
+            }
+        }
+        let side = if closed { 3 } else { 2 * s.t() + 2 };
+        let pts: Vec<Vec<BigRational>> = (0..side * side).map(|i| vec![r(seed[i % 16], 1)]).collect();
+        let g = Grid::new(side, side, pts, closed).unwrap();
+        let levels = refine_grid(&s, &g, 2).unwrap();
+        let m = measure_surface(&s, &levels);
+        prop_assert!(m.theorem1_violations().is_empty(), "{:?}", m.levels);
+    }
 
     /// Every sound `F_k G_k` of arity 3 and 4 is attained by the rank-one worst field refined
     /// exactly with eq. (5) (largest first-direction difference, as `G_k = D_k` acts along `i`).
