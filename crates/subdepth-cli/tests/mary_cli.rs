@@ -315,3 +315,35 @@ fn plot_of_a_ternary_scheme_draws_the_sound_lines_and_says_why_not_paper() {
         "{svg}"
     );
 }
+
+#[test]
+fn sweep_of_the_hids_tension_matches_the_hand_derivation_for_preset_and_typed_rules() {
+    // μ = 1/15: a1 = (−6, 68, 32, −4)/90, so b0 = (6, 28, −4, 0)/90, b1 = (−2, 34, −2, 0)/90,
+    // b2 = (−4, 28, 6, 0)/90 and D_1 = 38/90 = 19/45; μ = 1/12: 4/9 (module docs).
+    let hids = "0, 1, 0, 0; -1/18 - mu/6, 13/18 + mu/2, 7/18 - mu/2, -1/18 + mu/6; \
+                -1/18 + mu/6, 7/18 - mu/2, 13/18 + mu/2, -1/18 - mu/6";
+    let mut ds = Vec::new();
+    for spec in [["--scheme", "hids4"], ["--rules", hids]] {
+        let mut args = vec![
+            "sweep",
+            "--param",
+            "mu=1/15:1/12:1/60",
+            "--k0",
+            "1",
+            "--format",
+            "json",
+        ];
+        args.extend(spec);
+        let v = json(&args);
+        let d: Vec<String> = v["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x["D"]["exact"].as_str().unwrap().to_string())
+            .collect();
+        assert_eq!(d.first().map(String::as_str), Some("19/45"), "{v}");
+        assert_eq!(d.last().map(String::as_str), Some("4/9"), "{v}");
+        ds.push(d);
+    }
+    assert_eq!(ds[0], ds[1]);
+}
