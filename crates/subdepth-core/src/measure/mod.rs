@@ -26,6 +26,13 @@
 //! `(Σ_{r<k0} F_r G_r) / (1 − F_{k0} G_{k0})`.
 //!
 //! Without a sound constant below 1 there is no tail bound, and only `to_deepest` is reported.
+//!
+//! # Arity
+//!
+//! Everything above holds for a scheme of any arity `m` ([`Scheme::arity`]): the vertices of
+//! level `k` sit at `i / m^k` (Theorem 1's analogue in [`crate::bounds`] uses the same
+//! parametrisation), the sound constants are those of residues mod `m^k`, and an open polygon's
+//! limit domain is `[0, (n_L − m t/(m − 1))/m^L]` ([`limit_interval`]).
 
 use num_rational::BigRational;
 

@@ -13,6 +13,11 @@
 //! [`check_surface_depth`] does the same for surfaces (Theorem 6 with `β1 = β2 = β3 = β`) on
 //! the rank-one worst-case field `λ g_i v_j`, scaled so that its largest difference is `β`.
 //!
+//! Schemes of every arity `m ≥ 2` are verified the same way (worst cases of residues mod `m^k`,
+//! polygons growing by `m` per level, so `k0 ≤` [`crate::worst_case::max_worst_k0`]`(m)`:
+//! [`VerifyError::WorstK0`]); only the windowed lower bound for inputs too large to refine
+//! whole is binary, and an m-ary reading that would need it says "not measured" and why.
+//!
 //! The module, one file per job:
 //!
 //! - `constant_check`: the constants of Tables 1 and 7 against the attained ratios
