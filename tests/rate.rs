@@ -37,7 +37,7 @@ fn chaikin_bracket_is_one_half() {
 /// differences by `D_k ≥ ρ^k ≥ lower^k`: the lower bound is below what real polygons show.
 #[test]
 fn lower_bound_is_below_real_growth() {
-    for p in PRESETS {
+    for p in subdepth_core::presets::all_presets() {
         let s = p.scheme::<&str>(&[]).unwrap();
         let norms: Vec<BigRational> = curve_constants(&s, Mode::Sound, 6)
             .unwrap()

@@ -29,7 +29,7 @@ use subdepth_core::bounds::{gamma, sound_surface_factor};
 use subdepth_core::constants::{curve_constants, surface_constants};
 use subdepth_core::depth::SoundTail;
 use subdepth_core::expr::format_exact;
-use subdepth_core::presets::{PRESETS, preset};
+use subdepth_core::presets::preset;
 use subdepth_core::refine::Closure;
 use subdepth_core::request::SchemeSpec;
 use subdepth_core::request::{DepthRequest, PolygonInput};

@@ -219,7 +219,7 @@ mod tests {
     /// The polynomial products agree with the residue-class walk, for every preset and mode.
     #[test]
     fn classes_agree_with_the_walk() {
-        for p in crate::presets::PRESETS {
+        for p in crate::presets::all_presets() {
             let s = p.scheme::<&str>(&[]).unwrap();
             if s.arity() > 2 {
                 // The derivation is binary: an m-ary preset is refused, naming its arity.

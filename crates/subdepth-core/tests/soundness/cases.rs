@@ -9,7 +9,7 @@ use super::*;
 fn every_preset_and_closure_holds_on_refined_ramps() {
     let mut checked = 0;
     let mut checked_mary = 0;
-    for p in PRESETS {
+    for p in subdepth_core::presets::all_presets() {
         let before = checked;
         let (s, spec) = preset_spec(p.name);
         let (t, m) = (s.t(), s.arity());
@@ -117,7 +117,13 @@ fn contracts(s: &Scheme, curve: bool) -> bool {
 /// A preset (by index) or a random convergent mask (its sound constants contract by `k0 = K`).
 fn any_scheme(curve: bool) -> impl Strategy<Value = (Scheme, SchemeSpec)> {
     prop_oneof![
-        (0..PRESETS.len()).prop_map(|i| preset_spec(PRESETS[i].name)),
+        // Every preset, binary and of arity m > 2.
+        {
+            let names: Vec<&'static str> = subdepth_core::presets::all_presets()
+                .map(|p| p.name)
+                .collect();
+            (0..names.len()).prop_map(move |i| preset_spec(names[i]))
+        },
         random_scheme()
             .prop_filter("contracts within K", move |s| contracts(s, curve))
             .prop_map(|s| {
