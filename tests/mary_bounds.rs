@@ -185,7 +185,7 @@ fn depth_of_arity_3_is_sound_only() {
         ))
         .unwrap()
     };
-    let paper = req("paper").run().err().expect("refused").to_string();
+    let paper = req("paper").run().expect_err("refused").to_string();
     assert!(
         paper.starts_with("paper-mode depth is not available for arity 3"),
         "{paper}"

@@ -7,7 +7,7 @@ use num_traits::pow;
 use proptest::prelude::*;
 use subdepth_core::Mode;
 use subdepth_core::constants::{curve_constants, curve_mask};
-use subdepth_core::presets::{PRESETS, preset};
+use subdepth_core::presets::preset;
 use subdepth_core::rate::{RateOptions, rate_bracket, rate_bracket_of_arity};
 use subdepth_core::refine::refine;
 use subdepth_core::worst_case::worst_polygon;
