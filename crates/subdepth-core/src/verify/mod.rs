@@ -15,8 +15,8 @@
 //!
 //! Schemes of every arity `m ≥ 2` are verified the same way (worst cases of residues mod `m^k`,
 //! polygons growing by `m` per level, so `k0 ≤` [`crate::worst_case::max_worst_k0`]`(m)`:
-//! [`VerifyError::WorstK0`]); only the windowed lower bound for inputs too large to refine
-//! whole is binary, and an m-ary reading that would need it says "not measured" and why.
+//! [`VerifyError::WorstK0`]); inputs too large to refine whole are read in windows that grow
+//! by `m` per level ([`window_levels`]).
 //!
 //! The module, one file per job:
 //!
@@ -65,7 +65,7 @@ pub use reading::{DepthReading, ReadingMethod, Verdict};
 pub(crate) use reading::{measure_reading, measure_surface_reading};
 pub use windows::{
     MAX_WINDOW_STEPS, SURFACE_WINDOW_FINAL, SURFACE_WINDOW_LEVELS, WINDOW_BEAM, WINDOW_EXTRA,
-    WINDOW_FINAL, WINDOW_LEVELS, windowed_reading, windowed_surface_reading,
+    WINDOW_FINAL, WINDOW_LEVELS, window_levels, windowed_reading, windowed_surface_reading,
 };
 
 /// Grids up to this many nodes at level `k0` are refined as grids with eq. (5); larger ones are

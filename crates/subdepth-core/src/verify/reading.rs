@@ -200,17 +200,8 @@ pub(crate) fn measure_reading(
             && points_at(n0, s.t(), s.arity(), p.closed, l).is_some_and(|n| n <= cap)
     };
     if !fits(steps) {
-        if p.closed && s.arity() == 2 {
-            return windowed_reading(s, p, steps, eps);
-        }
         if p.closed {
-            return DepthReading::not_measured(
-                steps,
-                format!(
-                    "the polygon would exceed {cap} points at level {steps} (--depth-points); the windowed lower bound is for binary schemes only (arity {})",
-                    s.arity()
-                ),
-            );
+            return windowed_reading(s, p, steps, eps);
         }
         return DepthReading::not_measured(
             steps,
@@ -266,14 +257,6 @@ pub(crate) fn measure_surface_reading(
         return DepthReading::not_measured(steps, "no sound F_k G_k < 1 bounds the tail".into());
     };
     if !fits(steps) {
-        if m != 2 {
-            return DepthReading::not_measured(
-                steps,
-                format!(
-                    "the field would exceed {cap} points per factor at level {steps}; the windowed lower bound is for binary schemes only (arity {m})"
-                ),
-            );
-        }
         return windowed_surface_reading(s, field, steps, eps);
     }
     let l = deepest_fitting(steps, fits);

@@ -30,10 +30,11 @@ pub const SURFACE_WINDOW_FINAL: usize = 2;
 /// The deepest depth measured in windows (exact numbers grow with the level).
 pub const MAX_WINDOW_STEPS: u64 = 200;
 
-/// Rule (1) once on a non-periodic window of integer numerators: `2 (w − t)` values.
-fn window_step(rules: &[Vec<BigInt>; 2], t: usize, v: &[BigInt]) -> Vec<BigInt> {
+/// Rule (1) once on a non-periodic window of integer numerators: `m (w − t)` values for the
+/// `m` rules of an m-ary scheme.
+fn window_step(rules: &[Vec<BigInt>], t: usize, v: &[BigInt]) -> Vec<BigInt> {
     let m = v.len().saturating_sub(t);
-    let mut out = Vec::with_capacity(2 * m);
+    let mut out = Vec::with_capacity(rules.len() * m);
     for i in 0..m {
         for rule in rules {
             let mut acc = BigInt::zero();
@@ -70,32 +71,54 @@ fn periodic_diff(v: &[BigInt]) -> BigInt {
         .unwrap_or_else(BigInt::zero)
 }
 
-/// Rule (1)'s rules over their common denominator `d` (level-`m` numerators over `q d^m`).
-fn int_rules(s: &Scheme) -> ([Vec<BigInt>; 2], BigInt) {
+/// Rule (1)'s rules (all `m` of them) over their common denominator `d` (level-`k`
+/// numerators over `q d^k`).
+fn int_rules(s: &Scheme) -> (Vec<Vec<BigInt>>, BigInt) {
     use num_integer::Integer;
     let d = s
-        .a0()
+        .rules()
         .iter()
-        .chain(s.a1())
+        .flatten()
         .fold(BigInt::one(), |l, x| l.lcm(x.denom()));
-    let rules = [s.a0(), s.a1()].map(|r| {
-        r.iter()
-            .map(|x| x.numer() * (&d / x.denom()))
-            .collect::<Vec<BigInt>>()
-    });
+    let rules = s
+        .rules()
+        .iter()
+        .map(|r| {
+            r.iter()
+                .map(|x| x.numer() * (&d / x.denom()))
+                .collect::<Vec<BigInt>>()
+        })
+        .collect();
     (rules, d)
+}
+
+/// Levels refined past the depth inside each window for arity `m`: the largest `L ≤ levels`
+/// with `m^L ≤ 2^levels` (binary: `levels` itself), so a window grows by about as much as a
+/// binary one.
+///
+/// ```
+/// use subdepth_core::verify::{WINDOW_LEVELS, window_levels};
+/// assert_eq!(window_levels(2, WINDOW_LEVELS), 12);
+/// assert_eq!(window_levels(3, WINDOW_LEVELS), 7); // 3^7 = 2187 ≤ 4096 < 3^8
+/// ```
+pub fn window_levels(m: usize, levels: usize) -> usize {
+    let mut l = levels;
+    while l > 1 && (m as u128).pow(l as u32) > 1u128 << levels {
+        l -= 1;
+    }
+    l
 }
 
 /// A closed polygon's numerators refined whole (periodically) while at most 2^12 points and at
 /// most `steps` levels: the values and the level reached.
 fn refine_whole(
-    rules: &[Vec<BigInt>; 2],
+    rules: &[Vec<BigInt>],
     t: usize,
     mut full: Vec<BigInt>,
     steps: usize,
 ) -> (Vec<BigInt>, usize) {
     let mut level = 0;
-    while level < steps && full.len() * 2 <= (1 << 12) {
+    while level < steps && full.len() * rules.len() <= (1 << 12) {
         let n = full.len();
         let ext: Vec<BigInt> = (0..n + t).map(|i| full[i % n].clone()).collect();
         full = window_step(rules, t, &ext);
@@ -107,7 +130,7 @@ fn refine_whole(
 /// Windows of `2t + 8` points of the periodic level-`m` values, followed down to level `steps`
 /// keeping the [`WINDOW_BEAM`] best by `score`; the best `last` at the end.
 fn follow_windows(
-    rules: &[Vec<BigInt>; 2],
+    rules: &[Vec<BigInt>],
     t: usize,
     full: &[BigInt],
     m: usize,
@@ -126,10 +149,17 @@ fn follow_windows(
         .collect();
     keep(&mut windows);
     for _ in m..steps {
-        let mut children = Vec::with_capacity(2 * windows.len());
+        let mut children = Vec::with_capacity(rules.len() * windows.len());
         for w in &windows {
             let c = window_step(rules, t, w);
+            // Children covering the refined window: at 0, width, 2 width, … and the last
+            // `width` values (binary: the first and the last).
+            let mut start = width;
             children.push(c[..width].to_vec());
+            while start + width < c.len() {
+                children.push(c[start..start + width].to_vec());
+                start += width;
+            }
             children.push(c[c.len() - width..].to_vec());
         }
         windows = children;
@@ -139,10 +169,10 @@ fn follow_windows(
     windows
 }
 
-/// A window refined `sh` more levels, with the coarse window read at the fine vertices
-/// (numerators over `den · 2^sh`): `(fine, coarse upsampled)`, equally long.
+/// A window refined `sh` more levels by the `m` rules, with the coarse window read at the fine
+/// vertices (numerators over `den · m^sh`): `(fine, coarse upsampled)`, equally long.
 fn window_pair(
-    rules: &[Vec<BigInt>; 2],
+    rules: &[Vec<BigInt>],
     t: usize,
     w: &[BigInt],
     sh: usize,
@@ -151,13 +181,14 @@ fn window_pair(
     for _ in 0..sh {
         f = window_step(rules, t, &f);
     }
+    let big = (rules.len() as u64).pow(sh as u32);
     let mut up = Vec::with_capacity(f.len());
     for r in 0..f.len() {
-        let (i, rho) = (r >> sh, (r & ((1 << sh) - 1)) as u64);
+        let (i, rho) = (r / big as usize, r as u64 % big);
         if i + 1 >= w.len() {
             break;
         }
-        up.push(&w[i] * BigInt::from((1u64 << sh) - rho) + &w[i + 1] * BigInt::from(rho));
+        up.push(&w[i] * BigInt::from(big - rho) + &w[i + 1] * BigInt::from(rho));
     }
     f.truncate(up.len());
     (f, up)
@@ -202,7 +233,8 @@ fn too_deep(steps: u64) -> Option<DepthReading> {
 /// is linear between them). With the sound tail `‖F^∞ − F^{n+L}‖∞ ≤ γ ‖Δf^m‖ Σ_{i≥n+L−m} s_i`
 /// (Theorem 1) from the last level `m` refined whole ([`SoundTail::sharp_tail`] on eight sound
 /// `D_k`), `‖F^∞ − F^n‖∞ ≥ E − tail`. It proves "refuted" or nothing: there is no upper end.
-/// Binary schemes only: for arity `m > 2` the reading is "not measured", saying so.
+/// For arity `m` the windows grow by `m` per level (`m (w − t)` points) and are refined
+/// [`window_levels`]`(m, WINDOW_LEVELS)` levels past the depth, read at `i / m^k`.
 ///
 /// ```
 /// use subdepth_core::{presets::preset, verify::{windowed_reading, ReadingMethod, Verdict}};
@@ -226,11 +258,9 @@ pub fn windowed_reading(
     if p.dim() != 1 || !p.closed {
         return none("windows take a closed polygon in R^1");
     }
-    if s.arity() != 2 {
-        return none("windows are written for binary schemes (arity 2)");
-    }
-    let t = s.t();
-    let deepest = steps as usize + WINDOW_LEVELS;
+    let (t, m) = (s.t(), s.arity());
+    let sh = window_levels(m, WINDOW_LEVELS);
+    let deepest = steps as usize + sh;
     let Ok(norms) = curve_constants(s, Mode::Sound, 8) else {
         return none("no sound constants");
     };
@@ -263,19 +293,19 @@ pub fn windowed_reading(
         window_score,
         WINDOW_FINAL,
     );
-    let sh = WINDOW_LEVELS;
     let dl = num_traits::pow(d.clone(), sh);
+    let ml = num_traits::pow(BigInt::from(m), sh);
     let mut best = BigInt::zero();
     for w in &windows {
         let (fine, coarse) = window_pair(&rules, t, w, sh);
         for (x, c) in fine.iter().zip(coarse) {
-            let diff = ((x << sh) - c * &dl).abs();
+            let diff = (x * &ml - c * &dl).abs();
             if diff > best {
                 best = diff;
             }
         }
     }
-    let den = (q * num_traits::pow(d, deepest)) << sh;
+    let den = q * num_traits::pow(d, deepest) * ml;
     DepthReading::windows(
         steps,
         deepest,
@@ -306,9 +336,6 @@ pub fn windowed_surface_reading(
         return r;
     }
     let none = |why: &str| DepthReading::not_measured(steps, why.into());
-    if s.arity() != 2 {
-        return none("windows are written for binary schemes (arity 2)");
-    }
     let Ok(c) = surface_constants(s, Mode::Sound, 8) else {
         return none("no sound constants");
     };
@@ -320,7 +347,8 @@ pub fn windowed_surface_reading(
     };
     let fs: Vec<BigRational> = c.iter().map(|x| x.f.0.clone()).collect();
     let gs: Vec<BigRational> = c.iter().map(|x| x.g.0.clone()).collect();
-    let (t, n, sh) = (s.t(), steps as usize, SURFACE_WINDOW_LEVELS);
+    let (t, n) = (s.t(), steps as usize);
+    let sh = window_levels(s.arity(), SURFACE_WINDOW_LEVELS);
     let (rules, d) = int_rules(s);
     let (gp, qg) = numerators(&field.0);
     let (vp, qv) = numerators(&field.1);
@@ -346,9 +374,9 @@ pub fn windowed_surface_reading(
     };
     let gw = pick(&g_full, mg);
     let vw = pick(&v_full, mv);
-    // G^M V^M − G^n V^n over the common denominator qg qv d^{2M} 4^sh:
-    // gF vF 4^sh − gU vU d^{2 sh}.
-    let x = BigInt::one() << (2 * sh);
+    // G^M V^M − G^n V^n over the common denominator qg qv d^{2M} m^{2 sh}:
+    // gF vF m^{2 sh} − gU vU d^{2 sh}.
+    let x = num_traits::pow(BigInt::from(s.arity()), 2 * sh);
     let y = num_traits::pow(d.clone(), 2 * sh);
     let mut best = BigInt::zero();
     for (vf, vu) in &vw {
@@ -357,7 +385,7 @@ pub fn windowed_surface_reading(
             best = best.max(max_over_hull(gf.iter().zip(gu), &h, &x, &y));
         }
     }
-    let den = (qg * qv * num_traits::pow(d, 2 * m_big)) << (2 * sh);
+    let den = qg * qv * num_traits::pow(d, 2 * m_big) * &x;
     DepthReading::windows(
         steps,
         m_big,
@@ -399,7 +427,15 @@ mod tests {
         // Where the whole polygon fits, the windowed lower bound lies below the full upper end,
         // and for Chaikin (whose worst case is a zigzag everywhere) it is close to the full
         // lower end.
-        for (name, steps) in [("chaikin", 7u64), ("dfh4", 6), ("bspline3", 7)] {
+        // Ternary and quaternary schemes too: windows of m (w − t) points (issue 12).
+        for (name, steps) in [
+            ("chaikin", 7u64),
+            ("dfh4", 6),
+            ("bspline3", 7),
+            ("hids4", 4),
+            ("ternary-bspline3", 4),
+            ("dfh4-quaternary", 3),
+        ] {
             let s = preset(name).unwrap().scheme::<&str>(&[]).unwrap();
             let p = scaled(&worst_polygon(&s, 3).unwrap().polygon, &q(1, 10));
             let eps = q(1, 1_000_000_000);
@@ -407,14 +443,18 @@ mod tests {
             let lo = lower_within(name, &full, windowed_reading(&s, &p, steps, &eps));
             if name == "chaikin" {
                 let flo = full.error_lower.unwrap().0;
-                assert!(lo.is_positive() && lo * q(2, 1) >= flo, "{name}");
+                assert!(lo.is_positive() && &lo * q(2, 1) >= flo, "{name}");
+            }
+            if s.arity() > 2 {
+                // Not vacuous: the m-ary windows see a positive distance to the limit.
+                assert!(lo.is_positive(), "{name}");
             }
         }
     }
 
     #[test]
     fn surface_windows_give_a_lower_bound_within_the_full_enclosure() {
-        for (name, steps) in [("chaikin", 5u64), ("dfh4", 4)] {
+        for (name, steps) in [("chaikin", 5u64), ("dfh4", 4), ("hids4", 2)] {
             let s = preset(name).unwrap().scheme::<&str>(&[]).unwrap();
             let field = scaled_field(&s, 2, &[q(1, 10), q(1, 10), q(1, 10)]).unwrap();
             let eps = q(1, 1_000_000_000);
