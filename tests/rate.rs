@@ -7,8 +7,8 @@ use num_traits::pow;
 use proptest::prelude::*;
 use subdepth_core::Mode;
 use subdepth_core::constants::{curve_constants, curve_mask};
-use subdepth_core::presets::{PRESETS, preset};
-use subdepth_core::rate::{RateOptions, rate_bracket};
+use subdepth_core::presets::preset;
+use subdepth_core::rate::{RateOptions, rate_bracket, rate_bracket_of_arity};
 use subdepth_core::refine::refine;
 use subdepth_core::worst_case::worst_polygon;
 use subdepth_tests::sup_reference_levels;
@@ -37,15 +37,17 @@ fn chaikin_bracket_is_one_half() {
 /// differences by `D_k ≥ ρ^k ≥ lower^k`: the lower bound is below what real polygons show.
 #[test]
 fn lower_bound_is_below_real_growth() {
-    for p in PRESETS {
+    for p in subdepth_core::presets::all_presets() {
         let s = p.scheme::<&str>(&[]).unwrap();
         let norms: Vec<BigRational> = curve_constants(&s, Mode::Sound, 6)
             .unwrap()
             .into_iter()
             .map(|c| c.d.0)
             .collect();
-        let b = rate_bracket(
+        // Every arity: the bracket of the scheme's own m class maps.
+        let b = rate_bracket_of_arity(
             &curve_mask(&s, Mode::Sound),
+            s.arity(),
             &norms,
             &RateOptions::default(),
         );

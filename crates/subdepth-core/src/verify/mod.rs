@@ -13,6 +13,11 @@
 //! [`check_surface_depth`] does the same for surfaces (Theorem 6 with `β1 = β2 = β3 = β`) on
 //! the rank-one worst-case field `λ g_i v_j`, scaled so that its largest difference is `β`.
 //!
+//! Schemes of every arity `m ≥ 2` are verified the same way (worst cases of residues mod `m^k`,
+//! polygons growing by `m` per level, so `k0 ≤` [`crate::worst_case::max_worst_k0`]`(m)`:
+//! [`VerifyError::WorstK0`]); inputs too large to refine whole are read in windows that grow
+//! by `m` per level ([`window_levels`]).
+//!
 //! The module, one file per job:
 //!
 //! - `constant_check`: the constants of Tables 1 and 7 against the attained ratios
@@ -60,7 +65,7 @@ pub use reading::{DepthReading, ReadingMethod, Verdict};
 pub(crate) use reading::{measure_reading, measure_surface_reading};
 pub use windows::{
     MAX_WINDOW_STEPS, SURFACE_WINDOW_FINAL, SURFACE_WINDOW_LEVELS, WINDOW_BEAM, WINDOW_EXTRA,
-    WINDOW_FINAL, WINDOW_LEVELS, windowed_reading, windowed_surface_reading,
+    WINDOW_FINAL, WINDOW_LEVELS, window_levels, windowed_reading, windowed_surface_reading,
 };
 
 /// Grids up to this many nodes at level `k0` are refined as grids with eq. (5); larger ones are
