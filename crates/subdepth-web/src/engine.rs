@@ -47,7 +47,7 @@ pub use crate::requests::{
     DepthFromRequest, EngineRequest, JobKind, JobOutput, JobState, PartRequest, Progress,
     RefineLevel, RefineOutput, RefineRequest,
 };
-use crate::worker::{Command, Update, WireState};
+use crate::worker::Command;
 
 /// Time spent computing per frame when the engine computes on the calling thread (natively,
 /// or without a worker); the rest of a 16 ms frame is for drawing.
@@ -56,6 +56,7 @@ pub const FRAME_BUDGET: Duration = Duration::from_millis(6);
 mod later;
 mod pooled;
 mod repaint;
+mod updates;
 
 pub use later::READ_BUDGET;
 
@@ -402,37 +403,6 @@ impl Engine {
         })
     }
 
-    /// Takes every lane's updates: a lane on this thread first computes for `local`; a
-    /// worker's messages are read until `deadline` (the rest wait for the next poll). A lane
-    /// that stopped fails its running jobs (the next request starts a new one).
-    fn read(&mut self, local: Duration, deadline: Instant) -> bool {
-        let mut changed = false;
-        for i in 0..self.lanes.len() {
-            let Some(lane) = self.lanes[i].as_mut() else {
-                continue;
-            };
-            let budget = if lane.busy_here() {
-                local
-            } else {
-                deadline.saturating_duration_since(Instant::now())
-            };
-            let (updates, dead) = lane.take(budget);
-            for u in updates {
-                changed |= self.apply(i, u);
-            }
-            if let Some(why) = dead {
-                self.lanes[i] = None;
-                for job in self.jobs.iter_mut() {
-                    if job.lanes.contains(&i) && job.state.is_running() {
-                        job.end(JobState::Failed(format!("the computation stopped: {why}")));
-                        changed = true;
-                    }
-                }
-            }
-        }
-        changed
-    }
-
     /// Whether any job is running.
     pub fn busy(&self) -> bool {
         self.jobs.iter().any(|j| j.state.is_running())
@@ -467,48 +437,6 @@ impl Engine {
         while self.busy() {
             self.poll();
         }
-    }
-
-    /// Applies an update from lane `lane` (ignored unless it belongs to the current job of its
-    /// kind). Returns whether a state changed.
-    fn apply(&mut self, lane: usize, u: Update) -> bool {
-        let kind = u.kind;
-        let Some(job) = self.job_mut(kind) else {
-            return false;
-        };
-        if job.id != u.id || !job.state.is_running() {
-            return false;
-        }
-        let mut fed = None;
-        match u.state {
-            WireState::Running { fraction, partial } => {
-                if let Some(pos) = job.lanes.iter().position(|&l| l == lane)
-                    && pos < job.fractions.len()
-                {
-                    job.fractions[pos] = fraction;
-                }
-                fed = partial.as_ref().and_then(JobOutput::constants).cloned();
-                let f = job.fraction();
-                job.set_running(f, partial);
-            }
-            WireState::Done { output, .. } => match output {
-                JobOutput::Part(c) => return self.part_done(kind, lane, *c),
-                JobOutput::Depth(r) if r.rows.len() < job.k() => {
-                    let f = job.fraction();
-                    job.set_running(f, Some(JobOutput::Depth(r)));
-                }
-                output => {
-                    fed = output.constants().cloned();
-                    job.end(JobState::Done(output));
-                }
-            },
-            WireState::Failed { message } => job.end(JobState::Failed(message)),
-            WireState::Cancelled => job.state = JobState::Cancelled(None),
-        }
-        if kind == JobKind::Constants {
-            self.follow_constants(fed);
-        }
-        true
     }
 }
 

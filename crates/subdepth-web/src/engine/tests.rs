@@ -7,6 +7,8 @@ use subdepth_core::depth_request::DepthRequest;
 use subdepth_core::request::SchemeSpec;
 use subdepth_core::verify::VerifyRequest;
 
+use crate::worker::{Update, WireState};
+
 fn constants(json: &str) -> EngineRequest {
     EngineRequest::Constants(serde_json::from_str(json).unwrap())
 }
