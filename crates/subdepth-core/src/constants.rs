@@ -6,6 +6,14 @@
 //! | curve `D_{k0}` | eq. (15) on the eq-4 mask (reproduces Table 1) | eq. (15) on the eq-7 `d`: `‖S_b^{k0}‖∞` of the true difference operator |
 //! | `F_{k0}`, `G_{k0}` | eqs. (21), (22) on the eq-7 `f`, `d` | the same (they are `‖S_a^{k0}‖∞`, `‖S_b^{k0}‖∞`) |
 //! | surface `FG` | `max_j` of the product at one shared `j` (reproduces Table 7) | `F_{k0} · G_{k0}` = `‖(S_b ⊗ S_a)^{k0}‖∞` |
+//!
+//! **Arity `m`.** The same table with the masks of the m-ary eqs. (3), (4), (7)
+//! ([`crate::difference`]) and residues mod `m^{k0}`: `D_k = max_r Σ_n |C^{[k]}_{r + m^k n}|`,
+//! `C^{[k]}(z) = d(z) d(z^m) … d(z^{m^{k−1}})`; k0 is capped by [`max_k0`]. Paper mode's curve
+//! constant (the as-written interleaving) reproduces the ternary paper's Table 1. Its surface
+//! convention is **unknown** (no surface table or theorem of the ternary paper is readable):
+//! paper-mode `FG` for `m > 2` is the binary Table 7's shared-residue convention taken mod
+//! `m^{k0}`, unverified; sound `F · G` is a valid bound for every arity.
 
 use std::fmt;
 

@@ -1,4 +1,4 @@
-//! Exact subdivision depth of binary subdivision schemes.
+//! Exact subdivision depth of binary subdivision schemes, and of schemes of any arity `m ≥ 2`.
 //!
 //! This crate implements, in exact rational arithmetic, the method of Shahzad, Khan, Ghaffar,
 //! Mustafa, Nisar and Baleanu, *A Novel Numerical Algorithm to Estimate the Subdivision Depth of
@@ -10,6 +10,12 @@
 //!   true difference operator, which the paper's Table 1 and Table 7 are not always.
 //!
 //! Every number is an [`Exact`] rational that carries its `f64` only for display.
+//!
+//! A scheme may have any arity `m ≥ 2`: `m` rules, `f^{k+1}_{m i + e} = Σ_j a_e[j] f^k_{i+j}`
+//! ([`Scheme::parse_rules`], [`Scheme::from_rule_vecs`]); the constants walk residues mod `m^k`,
+//! γ is Theorem 1's m-ary analogue ([`bounds`]) and the sound depth holds for every arity; the
+//! ternary paper's tables (Khan et al., *Mathematics* 2020, 8(5), 817) are reproduced by
+//! [`reproduce::reproduce_ternary`].
 //!
 //! # Examples
 //!
@@ -65,8 +71,8 @@
 //! - [`explain`]: the derivation of one `D_{k0}`, γ and depth, step by step (teaching).
 //! - [`rate`]: the contraction rate ρ bracketed, `max ρ(T_w)^{1/|w|} ≤ ρ ≤ min_k D_k^{1/k}`.
 //! - [`sweep`]: `D_{k0}`, its rate and the depth as functions of one or two parameters, sharded.
-//! - [`published`], [`reproduce`]: the paper's Tables 1-12 as data, recomputed, β fitted per
-//!   rounding rule.
+//! - [`published`], [`reproduce`]: the paper's Tables 1-12 (and the ternary paper's Tables 1-3)
+//!   as data, recomputed, β (X = γβ) fitted per rounding rule.
 //!
 //! ```
 //! use subdepth_core::request::DepthRequest;
