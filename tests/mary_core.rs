@@ -233,3 +233,39 @@ fn ternary_tables_reproduce_cell_by_cell() {
             .all(|row| row.steps.iter().all(|s| *s == Some(0)))
     );
 }
+
+/// A split walk of arity 3 and 4 merges to the unsplit constants exactly (both modes, curve and
+/// surface), and a part's JSON carries its arity through a round trip (binary parts' JSON has
+/// no `arity`).
+#[test]
+fn m_ary_parts_merge_to_the_unsplit_walk() {
+    use subdepth_core::Constants;
+    for (name, k) in [("hids4", 9), ("dfh4-quaternary", 7)] {
+        let s = Scheme::preset(name).unwrap();
+        for mode in [Mode::Sound, Mode::Paper] {
+            let job = || ConstantsJob::new(&s, mode, k, Which::Both).unwrap();
+            let parts: Vec<Constants> = (0..3)
+                .map(|i| {
+                    let part = job().part(i, 3).unwrap().finish();
+                    let json = serde_json::to_string(&part).unwrap();
+                    let back: Constants = serde_json::from_str(&json).unwrap();
+                    assert_eq!(back.arity, s.arity());
+                    back
+                })
+                .collect();
+            assert_eq!(
+                Constants::merge(parts).unwrap(),
+                job().finish(),
+                "{name} {mode}"
+            );
+        }
+    }
+    let chaikin = Scheme::preset("chaikin").unwrap();
+    let part = ConstantsJob::new(&chaikin, Mode::Sound, 3, Which::Both)
+        .unwrap()
+        .part(0, 2)
+        .unwrap()
+        .finish();
+    let v = serde_json::to_value(&part).unwrap();
+    assert!(v.get("arity").is_none() && v["part"].get("arity").is_none());
+}
