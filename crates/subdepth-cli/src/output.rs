@@ -35,21 +35,7 @@ pub(crate) fn print_scheme(info: &SchemeInfo) {
 /// The scheme as the flags that name it again: `--a0 '…' --a1 '…'` for a binary scheme,
 /// `--rules '…; …; …'` for arity `m > 2`.
 pub(crate) fn rule_flags(info: &SchemeInfo) -> String {
-    match &info.rules {
-        Some(rules) => format!(
-            "--rules '{}'",
-            rules
-                .iter()
-                .map(|r| r.join(", "))
-                .collect::<Vec<_>>()
-                .join("; ")
-        ),
-        None => format!(
-            "--a0 '{}' --a1 '{}'",
-            info.a0.join(", "),
-            info.a1.join(", ")
-        ),
-    }
+    info.rule_flags('\'')
 }
 
 /// The rate bracket of `constants` and `sweep` (core `rate`): `lower ≤ ρ ≤ upper`, rounded outward.

@@ -131,6 +131,30 @@ fn two() -> usize {
 }
 
 impl SchemeInfo {
+    /// The rules as the CLI flags that give them again, each value in `quote`s:
+    /// `--a0 '3/4, 1/4' --a1 '1/4, 3/4'` for a binary scheme, `--rules '1, 0; 2/3, 1/3; 1/3, 2/3'`
+    /// for arity `m > 2`.
+    ///
+    /// ```
+    /// use subdepth_core::request::SchemeSpec;
+    /// let spec = SchemeSpec { scheme: Some("ternary2".into()), ..Default::default() };
+    /// let (_, info) = spec.resolve().unwrap();
+    /// assert_eq!(info.rule_flags('"'), r#"--rules "1, 0; 2/3, 1/3; 1/3, 2/3""#);
+    /// ```
+    pub fn rule_flags(&self, quote: char) -> String {
+        match &self.rules {
+            Some(rules) => {
+                let text: Vec<String> = rules.iter().map(|r| r.join(", ")).collect();
+                format!("--rules {quote}{}{quote}", text.join("; "))
+            }
+            None => format!(
+                "--a0 {quote}{}{quote} --a1 {quote}{}{quote}",
+                self.a0.join(", "),
+                self.a1.join(", ")
+            ),
+        }
+    }
+
     /// The info of `scheme` (exact strings, `arity`, `rules` for `m > 2`), with a preset name
     /// and parameter values if any.
     pub fn of(scheme: &Scheme, name: Option<String>, params: BTreeMap<String, String>) -> Self {

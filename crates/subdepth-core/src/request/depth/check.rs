@@ -33,21 +33,7 @@ fn scheme_args(info: &SchemeInfo) -> String {
             }
             s
         }
-        None => match &info.rules {
-            Some(rules) => format!(
-                "--rules \"{}\"",
-                rules
-                    .iter()
-                    .map(|r| r.join(", "))
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            ),
-            None => format!(
-                "--a0 \"{}\" --a1 \"{}\"",
-                info.a0.join(", "),
-                info.a1.join(", ")
-            ),
-        },
+        None => info.rule_flags('"'),
     }
 }
 
