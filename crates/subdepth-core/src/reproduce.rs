@@ -378,9 +378,20 @@ fn sound_for(inp: &DepthInputs, fitted: &BigRational) -> SoundComparison {
             row_constants(&inp.scheme, Mode::Sound, false),
         )
     };
+    sound_comparison(constants, beta, prefactor, &inp.eps)
+}
+
+/// The sound depth table (Theorem 3 with the true `D_k0`) beside a published one: rows
+/// `k0 = 1..=K_MAX` of `constants`, with the prefactor `γβ` used.
+pub(crate) fn sound_comparison(
+    constants: Vec<BigRational>,
+    beta: BigRational,
+    prefactor: BigRational,
+    eps: &[BigRational],
+) -> SoundComparison {
     let table = SoundTail::new(constants.clone())
-        .depth_table(K_MAX, &prefactor, &inp.eps)
-        .unwrap_or_else(|_| vec![vec![None; inp.eps.len()]; K_MAX]);
+        .depth_table(K_MAX, &prefactor, eps)
+        .unwrap_or_else(|_| vec![vec![None; eps.len()]; K_MAX]);
     SoundComparison {
         beta: Exact(beta),
         prefactor: Exact(prefactor),

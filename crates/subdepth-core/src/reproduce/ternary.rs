@@ -20,13 +20,10 @@
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
-use super::{
-    ConstantsRowCheck, DepthInputs, K_MAX, SoundComparison, SoundRow, TableReport, fit,
-    row_constants,
-};
+use super::{ConstantsRowCheck, DepthInputs, SoundComparison, TableReport, fit, row_constants};
 use crate::bounds::gamma;
 use crate::constants::Mode;
-use crate::depth::{Rounding, SoundTail};
+use crate::depth::Rounding;
 use crate::exact::Exact;
 use crate::expr::{Bindings, parse_value};
 use crate::published::{ConstantsRow, PublishedTable, TableKind, ternary_tables};
@@ -167,20 +164,5 @@ fn sound_for(inp: &DepthInputs, x: &BigRational) -> SoundComparison {
         (x.clone(), BigRational::zero())
     };
     let constants = row_constants(&inp.scheme, Mode::Sound, false);
-    let table = SoundTail::new(constants.clone())
-        .depth_table(K_MAX, &prefactor, &inp.eps)
-        .unwrap_or_else(|_| vec![vec![None; inp.eps.len()]; K_MAX]);
-    SoundComparison {
-        beta: Exact(beta),
-        prefactor: Exact(prefactor),
-        rows: table
-            .into_iter()
-            .enumerate()
-            .map(|(i, steps)| SoundRow {
-                k0: i + 1,
-                constant: Exact(constants[i].clone()),
-                steps,
-            })
-            .collect(),
-    }
+    super::sound_comparison(constants, beta, prefactor, &inp.eps)
 }
