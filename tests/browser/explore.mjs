@@ -6,7 +6,7 @@
 import fs from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { checks, click, launch, openReady, sleep, typeInto, until, widget } from "./ui.mjs";
+import { checks, click, launch, openDone, sleep, typeInto, until, widget } from "./ui.mjs";
 
 const base = process.argv[2] || "http://127.0.0.1:8080/";
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -17,13 +17,7 @@ const { check, attempt, finish } = checks();
 const browser = await launch();
 const done = (s) => s.status === "done";
 
-// Opens the page at `fragment` with the viewport `size` and waits for the tables.
-async function open(fragment, size = { width: 1280, height: 900 }) {
-  const page = await browser.newPage({ viewport: size });
-  await openReady(page, `${base}#${fragment}`);
-  await until(page, done, 60000, "the tables");
-  return page;
-}
+const open = (fragment, size) => openDone(browser, base, fragment, size);
 
 // The share of pixels of a clip that differ from its top-left pixel (the chart's background).
 async function inked(page, r) {

@@ -37,6 +37,14 @@ export async function openReady(page, url) {
   );
 }
 
+// A new page of `browser` at `base#fragment` (viewport `size`), once its tables are computed.
+export async function openDone(browser, base, fragment, size = { width: 1280, height: 900 }) {
+  const page = await browser.newPage({ viewport: size });
+  await openReady(page, `${base}#${fragment}`);
+  await until(page, (s) => s.status === "done", 60000, "the tables");
+  return page;
+}
+
 export async function state(page) {
   return JSON.parse(await page.evaluate(() => window.subdepth.state()));
 }

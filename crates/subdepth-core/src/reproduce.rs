@@ -268,6 +268,35 @@ struct DepthInputs {
     rows: Vec<(usize, Vec<i64>)>,
 }
 
+impl DepthInputs {
+    /// The published ε and rows of the depth table `t`, with what its cells are recomputed
+    /// from.
+    fn of_table(
+        t: &PublishedTable,
+        scheme: Scheme,
+        surface: bool,
+        constants: Vec<BigRational>,
+        factor: BigRational,
+    ) -> Self {
+        DepthInputs {
+            scheme,
+            surface,
+            constants,
+            factor,
+            eps: t
+                .eps
+                .iter()
+                .map(|e| parse_value(e).expect("published ε parse"))
+                .collect(),
+            rows: t
+                .depth_rows()
+                .into_iter()
+                .map(|r| (r.k0, r.depths))
+                .collect(),
+        }
+    }
+}
+
 fn recompute(inp: &DepthInputs, beta: &BigRational, rule: Rounding) -> Vec<DepthRowCheck> {
     let p = &inp.factor * beta;
     inp.rows
@@ -417,22 +446,7 @@ fn check_depth(t: &PublishedTable) -> TableReport {
     } else {
         gamma(&scheme)
     };
-    let inp = DepthInputs {
-        surface,
-        constants,
-        factor,
-        eps: t
-            .eps
-            .iter()
-            .map(|e| parse_value(e).expect("published ε parse"))
-            .collect(),
-        rows: t
-            .depth_rows()
-            .into_iter()
-            .map(|r| (r.k0, r.depths))
-            .collect(),
-        scheme,
-    };
+    let inp = DepthInputs::of_table(t, scheme, surface, constants, factor);
     let cells = t.cells();
     let fits: Vec<RuleFit> = Rounding::ALL.iter().map(|&r| fit(&inp, r, cells)).collect();
     let best = fits

@@ -123,22 +123,8 @@ fn check_depth(t: &PublishedTable, table1: Option<&PublishedTable>) -> TableRepo
     else {
         return out; // no identified scheme: nothing reproduces
     };
-    let inp = DepthInputs {
-        constants: row_constants(&scheme, Mode::Paper, false),
-        surface: false,
-        factor: BigRational::one(),
-        eps: t
-            .eps
-            .iter()
-            .map(|e| parse_value(e).expect("published ε parse"))
-            .collect(),
-        rows: t
-            .depth_rows()
-            .into_iter()
-            .map(|r| (r.k0, r.depths))
-            .collect(),
-        scheme,
-    };
+    let constants = row_constants(&scheme, Mode::Paper, false);
+    let inp = DepthInputs::of_table(t, scheme, false, constants, BigRational::one());
     let fits: Vec<_> = Rounding::ALL
         .iter()
         .map(|&r| fit(&inp, r, out.cells))
