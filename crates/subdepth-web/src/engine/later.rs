@@ -18,8 +18,10 @@ use crate::worker::Command;
 /// What one [`Engine::poll`] may spend on the main thread reading the workers' messages and
 /// running queued work; whatever is left waits for the next frame. One message or one queued
 /// step that starts before the budget is spent runs to its end, so a poll takes at most this
-/// plus one such step (a few milliseconds each).
-pub const READ_BUDGET: Duration = Duration::from_millis(5);
+/// plus one such step (a few milliseconds each). Short, because the page's main thread shares
+/// the cores with the workers and the browser's rasteriser: a 5 ms budget still let one poll in
+/// a CI run read 16.3 ms of wall time.
+pub const READ_BUDGET: Duration = Duration::from_millis(2);
 
 /// One step of main-thread work, for the job `kind` with id `id` (dropped if that job was
 /// replaced or stopped in the meantime).
