@@ -165,6 +165,12 @@ impl CalcApp {
         running || sweeping
     }
 
+    /// Between frames, when a worker's message arrived: the tables' engine reads it and takes
+    /// the next steps ([`crate::engine::Engine::pump`]). Returns whether work is left.
+    pub fn pump(&mut self) -> bool {
+        self.jobs.pump()
+    }
+
     /// Copies `text` and says so in a toast.
     pub(crate) fn copy(&mut self, ctx: &egui::Context, what: &str, text: String) {
         ctx.copy_text(text.clone());

@@ -58,12 +58,39 @@ mod pooled;
 mod repaint;
 mod updates;
 
-pub use later::READ_BUDGET;
+pub use later::{PUMP_BUDGET, READ_BUDGET};
 
-#[cfg(target_arch = "wasm32")]
-pub(crate) use repaint::wake;
+/// What an update changed, by how soon the page should draw it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Change {
+    /// Nothing (a stale or ignored update).
+    None,
+    /// A percentage: drawn within [`PROGRESS_REPAINT`].
+    Progress,
+    /// New rows of a running job: drawn within [`ROWS_REPAINT`].
+    Rows,
+    /// A job ended (or a merge finished it): drawn at once.
+    End,
+}
+
+impl Change {
+    /// How soon a frame should show it (an end: at once).
+    fn repaint_after(self) -> Duration {
+        match self {
+            Change::End => Duration::ZERO,
+            Change::Rows => ROWS_REPAINT,
+            Change::None | Change::Progress => PROGRESS_REPAINT,
+        }
+    }
+}
+
 use repaint::{POLL_STATS, REPAINT};
-pub use repaint::{PROGRESS_REPAINT, PollStats, poll_stats, reset_poll_stats, set_repaint_context};
+pub use repaint::{
+    PROGRESS_REPAINT, PollStats, ROWS_REPAINT, poll_stats, reset_poll_stats, set_pump,
+    set_repaint_context,
+};
+#[cfg(target_arch = "wasm32")]
+pub(crate) use repaint::{arrived, wakes};
 
 #[cfg(target_arch = "wasm32")]
 thread_local! {
@@ -142,6 +169,8 @@ pub struct Engine {
     workers: bool,
     /// Main-thread work queued for the next polls.
     later: later::Queue,
+    /// Kinds whose rows and ends need no frame of their own ([`Engine::set_quiet`]).
+    quiet: Vec<JobKind>,
 }
 
 impl Default for Engine {
@@ -169,6 +198,7 @@ impl Engine {
             lanes: (0..lanes).map(|_| None).collect(),
             workers,
             later: Default::default(),
+            quiet: Vec::new(),
         }
     }
 
@@ -195,6 +225,7 @@ impl Engine {
             budget,
             lanes: (0..n.max(1)).map(|_| None).collect(),
             workers: false,
+            quiet: Vec::new(),
             later: Default::default(),
         }
     }
@@ -254,6 +285,29 @@ impl Engine {
         }
         self.start(request);
         true
+    }
+
+    /// Marks the jobs of `kind` as not on screen (the page's other-mode depth table, which only
+    /// the plot draws): their new rows wait for the percentage's repaint and their end for the
+    /// rows' ([`PROGRESS_REPAINT`], [`ROWS_REPAINT`]), so they add no frames while the shown
+    /// tables compute.
+    pub fn set_quiet(&mut self, kind: JobKind, quiet: bool) {
+        self.quiet.retain(|k| *k != kind);
+        if quiet {
+            self.quiet.push(kind);
+        }
+    }
+
+    /// How soon `change` to a job of `kind` needs a frame (one step later for a quiet kind).
+    fn noticed(&self, kind: JobKind, change: Change) -> Change {
+        if !self.quiet.contains(&kind) {
+            return change;
+        }
+        match change {
+            Change::End => Change::Rows,
+            Change::Rows => Change::Progress,
+            c => c,
+        }
     }
 
     /// Starts `request` even if it equals the current one (e.g. after a cancel).
@@ -370,37 +424,70 @@ impl Engine {
     /// reads the workers' messages otherwise. Call it once per frame; returns true when the UI
     /// should repaint (something changed, or a job is still running).
     pub fn poll(&mut self) -> bool {
+        let (change, left) = self.advance(None, READ_BUDGET);
+        if left && !repaint::pump_soon() {
+            return true;
+        }
+        if change == Change::End || self.lanes.iter().flatten().any(|l| l.busy_here()) {
+            return true;
+        }
+        if change == Change::None && !self.busy() {
+            return false;
+        }
+        // Jobs in workers: with a repaint context, new rows are drawn within ROWS_REPAINT and
+        // the percentage every PROGRESS_REPAINT (an end at once), so the page does not draw
+        // continuously while a walk runs; without one, repaint every frame.
+        REPAINT.with(|r| match r.borrow().as_ref() {
+            Some(ctx) => {
+                ctx.request_repaint_after(change.repaint_after());
+                false
+            }
+            None => true,
+        })
+    }
+
+    /// Between frames, when a worker's message arrived: the work of a [`poll`](Self::poll)
+    /// (reading the messages, merging the parts of a split walk, posting the constants to the
+    /// worker that builds a depth table from them), within [`PUMP_BUDGET`], without computing
+    /// on this thread. So a chain of steps does not wait one frame per step: with
+    /// software rendering a frame can take 50-150 ms. Asks for a repaint as
+    /// [`poll`](Self::poll) does; returns whether work is left (to pump again in a later task).
+    pub fn pump(&mut self) -> bool {
+        let (change, left) = self.advance(Some(Duration::ZERO), PUMP_BUDGET);
+        if change != Change::None {
+            REPAINT.with(|r| {
+                if let Some(ctx) = r.borrow().as_ref() {
+                    match change {
+                        Change::End => ctx.request_repaint(),
+                        c => ctx.request_repaint_after(c.repaint_after()),
+                    }
+                }
+            });
+        }
+        left
+    }
+
+    /// One budget of main-thread work: queued steps, the lanes' messages, more queued steps.
+    /// A lane on this thread computes for `local` (its share of the frame budget when `None`),
+    /// the rest stops after `budget`. Returns what changed and whether work is left.
+    fn advance(&mut self, local: Option<Duration>, budget: Duration) -> (Change, bool) {
         let t0 = Instant::now();
-        let deadline = t0 + READ_BUDGET;
+        let deadline = t0 + budget;
         let here = self
             .lanes
             .iter()
             .flatten()
             .filter(|l| l.busy_here())
             .count();
+        let local = local.unwrap_or(self.budget / here.max(1) as u32);
         // Queued work first (one step at least, so it cannot starve), then the lanes'
         // messages, then more queued work while the budget lasts.
-        let mut changed = self.run_later(deadline, true);
-        changed |= self.read(self.budget / here.max(1) as u32, deadline);
-        changed |= self.run_later(deadline, false);
+        let mut change = self.run_later(deadline, true);
+        change = change.max(self.read(local, deadline));
+        change = change.max(self.run_later(deadline, false));
         POLL_STATS.with(|s| s.borrow_mut().record(t0.elapsed(), self.busy()));
         let left = !self.later.is_empty() || self.lanes.iter().flatten().any(|l| l.pending());
-        if changed || left || self.lanes.iter().flatten().any(|l| l.busy_here()) {
-            return true;
-        }
-        if !self.busy() {
-            return false;
-        }
-        // Jobs in workers: with a repaint context the workers' messages wake the UI (at once
-        // for new rows or an end, every PROGRESS_REPAINT for the percentage), so the page does
-        // not draw continuously while a walk runs; without one, repaint every frame.
-        REPAINT.with(|r| match r.borrow().as_ref() {
-            Some(ctx) => {
-                ctx.request_repaint_after(PROGRESS_REPAINT);
-                false
-            }
-            None => true,
-        })
+        (change, left)
     }
 
     /// Whether any job is running.

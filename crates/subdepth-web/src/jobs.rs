@@ -132,6 +132,9 @@ impl Jobs {
             self.stats.slices.clear();
         }
         changed |= self.engine.submit(EngineRequest::Depth(depth.clone()));
+        let quiet = JobKind::Depth(other(self.mode));
+        self.engine.set_quiet(quiet, true);
+        self.engine.set_quiet(JobKind::Depth(self.mode), false);
         match other_req {
             Some(o) => {
                 self.engine.submit(EngineRequest::Depth(o.clone()));
@@ -188,6 +191,12 @@ impl Jobs {
             self.stats.slices.push(took.as_secs_f32() * 1e3);
         }
         repaint
+    }
+
+    /// Between frames, when a worker's message arrived ([`Engine::pump`]). Returns whether
+    /// work is left for another pump.
+    pub fn pump(&mut self) -> bool {
+        self.engine.pump()
     }
 
     /// Whether the constants or the chosen mode's depth table is computing.

@@ -65,6 +65,7 @@ pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     eframe::WebLogger::init(log::LevelFilter::Warn).ok();
     let runner = eframe::WebRunner::new();
     let hash = location_hash();
+    prepare_webgl(&canvas);
     runner
         .start(
             canvas,
@@ -76,7 +77,71 @@ pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
         )
         .await?;
     RUNNER.with(|r| *r.borrow_mut() = Some(runner));
+    crate::engine::set_pump(pump_soon);
     Ok(())
+}
+
+thread_local! {
+    /// The zero-delay timer of the next [`pump`], and whether it is set.
+    static PUMP: (Closure<dyn FnMut()>, Cell<bool>) = (
+        Closure::new(|| {
+            PUMP.with(|p| p.1.set(false));
+            pump();
+        }),
+        Cell::new(false),
+    );
+}
+
+/// Schedules a [`pump`] in a task of its own (once, however many messages arrive before it).
+fn pump_soon() {
+    PUMP.with(|(timer, set)| {
+        if !set.get()
+            && let Some(w) = web_sys::window()
+            && w.set_timeout_with_callback_and_timeout_and_arguments_0(
+                timer.as_ref().unchecked_ref(),
+                0,
+            )
+            .is_ok()
+        {
+            set.set(true);
+        }
+    });
+}
+
+/// Between frames: the app's engine reads the workers' messages and takes the next steps
+/// ([`crate::engine::Engine::pump`], at most [`crate::engine::PUMP_BUDGET`] per call); work left
+/// goes on in another task, so no call holds the main thread for longer.
+fn pump() {
+    let more = RUNNER.with(|r| {
+        let r = r.try_borrow().ok()?;
+        // `None` while the app is borrowed (a frame): that frame's poll reads the messages.
+        let mut app = r.as_ref()?.app_mut::<WebApp>()?;
+        Some(app.app.pump())
+    });
+    if more == Some(true) {
+        pump_soon();
+    }
+}
+
+/// Creates the canvas's WebGL context before eframe asks for it, without multisampling, depth
+/// or stencil buffers: a canvas keeps the first context made on it, and eframe asks with the
+/// browser's defaults (`antialias: true`). egui antialiases its own shapes (feathered edges),
+/// so multisampling adds nothing to the picture but it multiplies the fill work: with software
+/// rendering (headless Chromium's `SwiftShader`, or a machine without a GPU) a frame of the
+/// calculator at 1400 × 1000 took ~90 ms with it and ~50 ms without it, and every frame drawn
+/// while the workers compute takes that CPU time from them.
+fn prepare_webgl(canvas: &web_sys::HtmlCanvasElement) {
+    let attributes = web_sys::WebGlContextAttributes::new();
+    attributes.set_antialias(false);
+    attributes.set_depth(false);
+    attributes.set_stencil(false);
+    // WebGL 2 first, as eframe (`WebGlContextOption::BestFirst`); either failing leaves the
+    // canvas to eframe, which then reports what it could not create.
+    for kind in ["webgl2", "webgl"] {
+        if let Ok(Some(_)) = canvas.get_context_with_context_options(kind, &attributes) {
+            return;
+        }
+    }
 }
 
 /// Whether the browser has a touch screen (`navigator.maxTouchPoints > 0`).
@@ -143,6 +208,11 @@ impl WebApp {
 }
 
 impl eframe::App for WebApp {
+    /// For [`eframe::WebRunner::app_mut`] (the workers' messages reach the app between frames).
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         if FRAMES.with(Cell::get) == 0 {
             // The workers' messages wake the page; no repainting every frame while they compute.

@@ -9,7 +9,7 @@ use std::collections::VecDeque;
 use subdepth_core::request::{ConstantsReport, DEFAULT_K0};
 use web_time::{Duration, Instant};
 
-use super::Engine;
+use super::{Change, Engine};
 use crate::lanes::TextLane;
 use crate::pool;
 use crate::requests::{DepthFromRequest, EngineRequest, JobKind, JobOutput, JobState};
@@ -22,6 +22,13 @@ use crate::worker::Command;
 /// the cores with the workers and the browser's rasteriser: a 5 ms budget still let one poll in
 /// a CI run read 16.3 ms of wall time.
 pub const READ_BUDGET: Duration = Duration::from_millis(2);
+
+/// What one [`Engine::pump`] may spend (the same work between frames, in a task of its own):
+/// longer than [`READ_BUDGET`], because no frame waits for it, and each step it leaves waits
+/// for the next task, which with software rendering can come after a whole frame of 50-150 ms
+/// (the last part of a split walk arrives, is merged and its constants posted to the depth
+/// worker in one pump). Still far below a frame.
+pub const PUMP_BUDGET: Duration = Duration::from_millis(8);
 
 /// One step of main-thread work, for the job `kind` with id `id` (dropped if that job was
 /// replaced or stopped in the meantime).
@@ -63,21 +70,20 @@ impl Engine {
             .is_some_and(|j| j.id == id && j.state.is_running())
     }
 
-    /// Runs queued steps until `deadline` (at least one when `first`). Returns whether a
-    /// state changed.
-    pub(super) fn run_later(&mut self, deadline: Instant, mut first: bool) -> bool {
-        let mut changed = false;
+    /// Runs queued steps until `deadline` (at least one when `first`). Returns what changed.
+    pub(super) fn run_later(&mut self, deadline: Instant, mut first: bool) -> Change {
+        let mut changed = Change::None;
         while first || Instant::now() < deadline {
             first = false;
             let Some(step) = self.later.0.pop_front() else {
                 break;
             };
-            changed |= self.run_step(step);
+            changed = changed.max(self.run_step(step));
         }
         changed
     }
 
-    fn run_step(&mut self, step: Later) -> bool {
+    fn run_step(&mut self, step: Later) -> Change {
         match step {
             Later::Send {
                 kind,
@@ -88,21 +94,21 @@ impl Engine {
                 if self.current(kind, id) {
                     self.send(lane, command);
                 }
-                false
+                Change::None
             }
             Later::Follow { id, report } => {
                 if self.job(JobKind::Constants).is_none_or(|j| j.id != id) {
-                    return false;
+                    return Change::None;
                 }
                 self.follow_constants(Some(*report));
-                true
+                Change::Rows
             }
             Later::Merge { kind, id } => {
                 if !self.current(kind, id) {
-                    return false;
+                    return Change::None;
                 }
                 self.merge_parts(kind);
-                true
+                self.noticed(kind, Change::End)
             }
         }
     }

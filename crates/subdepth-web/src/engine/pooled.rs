@@ -6,7 +6,7 @@ use subdepth_core::depth_request::DepthRequest;
 use subdepth_core::request::ConstantsReport;
 
 use super::later::Later;
-use super::{Engine, submit};
+use super::{Change, Engine, submit};
 use crate::pool;
 use crate::requests::{DepthFromRequest, EngineRequest, JobKind, JobState};
 
@@ -93,26 +93,26 @@ impl Engine {
 
     /// A part of a split walk arrived; once all have, their merge is queued
     /// ([`Later::Merge`]: it ends a constants job, or its constants go to a worker to build a
-    /// depth job's table).
-    pub(super) fn part_done(&mut self, kind: JobKind, lane: usize, c: Constants) -> bool {
+    /// depth job's table). Only the percentage changes here.
+    pub(super) fn part_done(&mut self, kind: JobKind, lane: usize, c: Constants) -> Change {
         let Some(job) = self.job_mut(kind) else {
-            return false;
+            return Change::None;
         };
         let Some(pos) = job.lanes.iter().position(|&l| l == lane) else {
-            return false;
+            return Change::None;
         };
         let Some(parts) = job.parts.as_mut() else {
-            return false;
+            return Change::None;
         };
         parts[pos] = Some(c);
         job.fractions[pos] = 1.0;
         if parts.iter().any(Option::is_none) {
             let f = job.fraction();
             job.set_running(f, None);
-            return true;
+            return Change::Progress;
         }
         let id = job.id;
         self.later.push(Later::Merge { kind, id });
-        true
+        Change::Progress
     }
 }

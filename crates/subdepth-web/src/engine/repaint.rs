@@ -10,6 +10,11 @@ use web_time::Duration;
 /// would take the worker's core.
 pub const PROGRESS_REPAINT: Duration = Duration::from_millis(1000);
 
+/// How soon new rows of a running job are drawn: rows that arrive within this time share one
+/// frame (a walk's ladder and its parts bring rows in several messages), and an end is drawn at
+/// once. With software rendering each frame drawn during a walk costs its workers ~50 ms of CPU.
+pub const ROWS_REPAINT: Duration = Duration::from_millis(250);
+
 thread_local! {
     pub(super) static REPAINT: std::cell::RefCell<Option<egui::Context>> = const { std::cell::RefCell::new(None) };
 }
@@ -22,16 +27,39 @@ pub fn set_repaint_context(ctx: &egui::Context) {
 
 /// Whether a worker's message changes more than the percentage: rows, a result, an end.
 #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
-pub(super) fn wakes(message: &str) -> bool {
+pub(crate) fn wakes(message: &str) -> bool {
     ["\"partial\":{", "\"done\"", "\"failed\"", "\"cancelled\""]
         .iter()
         .any(|k| message.contains(k))
 }
 
-/// Requests a repaint of the registered context, if any (a worker's message arrived).
+thread_local! {
+    static PUMP: std::cell::RefCell<Option<Box<dyn Fn()>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Registers how the web page schedules a [`super::Engine::pump`] of its engine in a task of
+/// its own, soon (the engine lives in the app, which only the page can reach from an event).
+/// Workers' messages then are read as they arrive, not at the next frame.
+pub fn set_pump(schedule: impl Fn() + 'static) {
+    PUMP.with(|p| *p.borrow_mut() = Some(Box::new(schedule)));
+}
+
+/// Schedules a pump if the page registered one; false if not (then only frames read).
+pub(super) fn pump_soon() -> bool {
+    PUMP.with(|p| match p.borrow().as_ref() {
+        Some(schedule) => {
+            schedule();
+            true
+        }
+        None => false,
+    })
+}
+
+/// A worker's message arrived (already in its lane's inbox): a pump reads it soon, or, without
+/// one, a frame does (asked for when the message [`wakes`]).
 #[cfg(target_arch = "wasm32")]
-pub(crate) fn wake(message: &str) {
-    if wakes(message) {
+pub(crate) fn arrived(wakes: bool) {
+    if !pump_soon() && wakes {
         REPAINT.with(|r| {
             if let Some(ctx) = r.borrow().as_ref() {
                 ctx.request_repaint();

@@ -335,3 +335,116 @@ fn the_views_refinement_in_a_worker_is_the_one_it_computes_itself() {
     );
     assert_eq!(crate::subdivision::refined_points(5, 4, 8), 436_905);
 }
+
+/// A worker as the engine sees it: not on this thread, and its updates are whatever the test
+/// puts in `inbox`.
+struct FakeWorker {
+    inbox: std::rc::Rc<std::cell::RefCell<Vec<Update>>>,
+}
+
+impl crate::lanes::Lane for FakeWorker {
+    fn send(&mut self, _: Command) {}
+    fn take(&mut self, _: Duration) -> (Vec<Update>, Option<String>) {
+        (std::mem::take(&mut *self.inbox.borrow_mut()), None)
+    }
+    fn busy_here(&self) -> bool {
+        false
+    }
+}
+
+/// The shortest delay of a frame asked of a fresh repaint context while `f` runs (`None`: no
+/// frame asked for).
+fn frame_asked(f: impl FnOnce() -> bool) -> (bool, Option<Duration>) {
+    let ctx = egui::Context::default();
+    let asked = std::sync::Arc::new(std::sync::Mutex::new(None::<Duration>));
+    let a = asked.clone();
+    ctx.set_request_repaint_callback(move |info| {
+        let mut a = a.lock().unwrap();
+        *a = Some(a.map_or(info.delay, |d: Duration| d.min(info.delay)));
+    });
+    set_repaint_context(&ctx);
+    let returned = f();
+    let d = *asked.lock().unwrap();
+    (returned, d)
+}
+
+#[test]
+fn only_rows_and_ends_ask_for_a_frame_at_once_and_a_quiet_tables_end_waits() {
+    let mut e = Engine::local_pool(1, Duration::from_millis(1));
+    let inbox = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
+    e.lanes[0] = Some(Box::new(FakeWorker {
+        inbox: inbox.clone(),
+    }));
+    let req = constants(r#"{"scheme": "chaikin", "k0": 6}"#);
+    let EngineRequest::Constants(r) = &req else {
+        unreachable!()
+    };
+    let report = r.run().unwrap();
+    let rows = subdepth_core::request::ConstantsRequest {
+        k0: Some(3),
+        ..r.clone()
+    }
+    .run()
+    .unwrap();
+    e.submit(req.clone());
+    let id = e.job(JobKind::Constants).unwrap().id;
+    let update = |state| Update {
+        kind: JobKind::Constants,
+        id,
+        state,
+    };
+
+    // A percentage: the next frame within PROGRESS_REPAINT, and poll does not ask for one.
+    inbox.borrow_mut().push(update(WireState::Running {
+        fraction: 0.5,
+        partial: None,
+    }));
+    assert_eq!(frame_asked(|| e.poll()), (false, Some(PROGRESS_REPAINT)));
+    // A stale job's message (another id) changes nothing.
+    inbox.borrow_mut().push(Update {
+        id: id + 100,
+        ..update(WireState::Cancelled)
+    });
+    assert_eq!(frame_asked(|| e.poll()), (false, Some(PROGRESS_REPAINT)));
+    assert!(e.state(JobKind::Constants).is_running());
+    // Rows: within ROWS_REPAINT, between frames (pump) as in a frame (poll).
+    let partial = || WireState::Running {
+        fraction: 0.6,
+        partial: Some(JobOutput::Constants(Box::new(rows.clone()))),
+    };
+    inbox.borrow_mut().push(update(partial()));
+    assert_eq!(frame_asked(|| e.poll()), (false, Some(ROWS_REPAINT)));
+    inbox.borrow_mut().push(update(partial()));
+    assert_eq!(frame_asked(|| e.pump()), (false, Some(ROWS_REPAINT)));
+    // The end: at once.
+    inbox.borrow_mut().push(update(WireState::Done {
+        output: JobOutput::Constants(Box::new(report.clone())),
+        text: None,
+    }));
+    assert_eq!(frame_asked(|| e.pump()), (false, Some(Duration::ZERO)));
+    assert_eq!(
+        e.state(JobKind::Constants).done().unwrap().constants(),
+        Some(&report)
+    );
+
+    // The same end for a quiet kind waits for the rows' repaint, and its rows for the
+    // percentage's.
+    e.set_quiet(JobKind::Constants, true);
+    e.submit(constants(r#"{"scheme": "chaikin", "k0": 7}"#));
+    let id = e.job(JobKind::Constants).unwrap().id;
+    let update = |state| Update {
+        kind: JobKind::Constants,
+        id,
+        state,
+    };
+    inbox.borrow_mut().push(update(partial()));
+    assert_eq!(frame_asked(|| e.pump()), (false, Some(PROGRESS_REPAINT)));
+    inbox.borrow_mut().push(update(WireState::Done {
+        output: JobOutput::Constants(Box::new(report.clone())),
+        text: None,
+    }));
+    assert_eq!(frame_asked(|| e.pump()), (false, Some(ROWS_REPAINT)));
+    assert!(e.state(JobKind::Constants).done().is_some());
+    // Nothing left to do: no frame.
+    assert_eq!(frame_asked(|| e.poll()), (false, None));
+}

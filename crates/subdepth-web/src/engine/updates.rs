@@ -3,7 +3,7 @@
 
 use web_time::{Duration, Instant};
 
-use super::Engine;
+use super::{Change, Engine};
 use crate::requests::{JobKind, JobOutput, JobState};
 use crate::worker::{Update, WireState};
 
@@ -11,8 +11,8 @@ impl Engine {
     /// Takes every lane's updates: a lane on this thread first computes for `local`; a
     /// worker's messages are read until `deadline` (the rest wait for the next poll). A lane
     /// that stopped fails its running jobs (the next request starts a new one).
-    pub(super) fn read(&mut self, local: Duration, deadline: Instant) -> bool {
-        let mut changed = false;
+    pub(super) fn read(&mut self, local: Duration, deadline: Instant) -> Change {
+        let mut changed = Change::None;
         for i in 0..self.lanes.len() {
             let Some(lane) = self.lanes[i].as_mut() else {
                 continue;
@@ -24,14 +24,14 @@ impl Engine {
             };
             let (updates, dead) = lane.take(budget);
             for u in updates {
-                changed |= self.apply(i, u);
+                changed = changed.max(self.apply(i, u));
             }
             if let Some(why) = dead {
                 self.lanes[i] = None;
                 for job in self.jobs.iter_mut() {
                     if job.lanes.contains(&i) && job.state.is_running() {
                         job.end(JobState::Failed(format!("the computation stopped: {why}")));
-                        changed = true;
+                        changed = Change::End;
                     }
                 }
             }
@@ -40,18 +40,25 @@ impl Engine {
     }
 
     /// Applies an update from lane `lane` (ignored unless it belongs to the current job of its
-    /// kind). Returns whether a state changed.
-    pub(super) fn apply(&mut self, lane: usize, u: Update) -> bool {
+    /// kind). Returns what changed: a new percentage, rows, or an end (see [`Change`]: the
+    /// page does not draw a frame for each worker's progress message).
+    pub(super) fn apply(&mut self, lane: usize, u: Update) -> Change {
         let kind = u.kind;
         let Some(job) = self.job_mut(kind) else {
-            return false;
+            return Change::None;
         };
         if job.id != u.id || !job.state.is_running() {
-            return false;
+            return Change::None;
         }
         let mut fed = None;
+        let mut shown = Change::End;
         match u.state {
             WireState::Running { fraction, partial } => {
+                shown = if partial.is_some() {
+                    Change::Rows
+                } else {
+                    Change::Progress
+                };
                 if let Some(pos) = job.lanes.iter().position(|&l| l == lane)
                     && pos < job.fractions.len()
                 {
@@ -66,6 +73,7 @@ impl Engine {
                 JobOutput::Depth(r) if r.rows.len() < job.k() => {
                     let f = job.fraction();
                     job.set_running(f, Some(JobOutput::Depth(r)));
+                    shown = Change::Rows;
                 }
                 output => {
                     fed = output.constants().cloned();
@@ -78,6 +86,6 @@ impl Engine {
         if kind == JobKind::Constants {
             self.follow_constants(fed);
         }
-        true
+        self.noticed(kind, shown)
     }
 }
