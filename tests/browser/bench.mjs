@@ -30,6 +30,7 @@ function cliArgs(cmd, req, dir) {
   for (const [k, v] of Object.entries(req.params || {})) a.push("--param", `${k}=${v}`);
   if (req.k0) a.push("--k0", String(req.k0));
   if (req.mode) a.push("--mode", req.mode);
+  if (cmd === "constants" && req.which) a.push("--which", req.which);
   if (cmd === "depth") {
     if (req.beta) a.push("--beta", req.beta);
     if (req.eps) a.push("--eps", req.eps.join(","));

@@ -125,9 +125,36 @@ pub(crate) struct ConstantsArgs {
     /// sound (default) or paper.
     #[arg(long, value_enum, default_value_t = ModeArg::Sound)]
     pub(crate) mode: ModeArg,
+    /// Which constants: curves (D_k0), surfaces (F, G, FG) or both (default). A curve-only walk
+    /// takes about half the time; the other table is then empty.
+    #[arg(long, value_enum, default_value_t = WhichArg::Both)]
+    pub(crate) which: WhichArg,
     /// Print one JSON object.
     #[arg(long)]
     pub(crate) json: bool,
+}
+
+/// `--which curve|surface|both` of `constants`.
+#[derive(ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) enum WhichArg {
+    /// D_k0 only (Lemma 1).
+    Curve,
+    /// F, G, FG only (Lemma 2).
+    Surface,
+    /// Both (the default).
+    #[default]
+    Both,
+}
+
+impl From<WhichArg> for subdepth_core::constants::Which {
+    fn from(w: WhichArg) -> Self {
+        use subdepth_core::constants::Which;
+        match w {
+            WhichArg::Curve => Which::Curve,
+            WhichArg::Surface => Which::Surface,
+            WhichArg::Both => Which::Both,
+        }
+    }
 }
 
 /// `--closed [rows|cols|both|none]`: which wrap-around edges a polygon or grid has. A bare

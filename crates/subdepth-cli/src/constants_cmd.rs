@@ -1,6 +1,6 @@
 //! `subdepth constants`: Table 1 / Table 7 for any scheme, in either mode.
 
-use crate::args::ConstantsArgs;
+use crate::args::{ConstantsArgs, WhichArg};
 use crate::output::{print_json, print_scheme};
 use crate::progress::drive;
 use subdepth_core::Job;
@@ -12,6 +12,7 @@ pub(crate) fn run(a: &ConstantsArgs) -> Result<(), String> {
         scheme: a.scheme.spec()?,
         k0: Some(a.k0),
         mode: Some(a.mode.into()),
+        which: Some(a.which.into()),
     };
     let (mut job, info, _, k0) = req.start().map_err(|e| e.to_string())?;
     drive("walking residue classes", |b| job.step(b));
@@ -19,12 +20,12 @@ pub(crate) fn run(a: &ConstantsArgs) -> Result<(), String> {
     if a.json {
         print_json(&report)?;
     } else {
-        print_human(&report);
+        print_human(&report, a.which);
     }
     Ok(())
 }
 
-fn print_human(r: &ConstantsReport) {
+fn print_human(r: &ConstantsReport, which: WhichArg) {
     print_scheme(&r.scheme);
     let how = match r.mode {
         Mode::Sound => {
@@ -35,6 +36,15 @@ fn print_human(r: &ConstantsReport) {
         }
     };
     println!("mode: {how}");
+    if which != WhichArg::Surface {
+        print_curves(r);
+    }
+    if which != WhichArg::Curve {
+        print_surfaces(r);
+    }
+}
+
+fn print_curves(r: &ConstantsReport) {
     println!();
     println!("Curves (Lemma 1, eq. 15) [{} mode]", r.mode);
     println!("{:>4}  {:>12}  exact", "k0", "D_k0");
@@ -51,6 +61,9 @@ fn print_human(r: &ConstantsReport) {
     if let Some(b) = &r.rate {
         crate::output::print_rate(b, r.mode);
     }
+}
+
+fn print_surfaces(r: &ConstantsReport) {
     println!();
     println!("Surfaces (Lemma 2, eqs. 21-22) [{} mode]", r.mode);
     println!(

@@ -40,6 +40,45 @@ fn dlm3_sound_json_gives_the_true_norms() {
 }
 
 #[test]
+fn which_walks_one_kind_and_leaves_the_other_empty() {
+    let json = |which: &str| -> Value {
+        let (code, out, err) = run(&[
+            "constants",
+            "--scheme",
+            "dlm3",
+            "--k0",
+            "6",
+            "--which",
+            which,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let (both, curve, surface) = (json("both"), json("curve"), json("surface"));
+    // Both: the default, and the same D_k0 (PAPER-FINDINGS.md) the curve-only walk gives.
+    assert_eq!(exact_d(&curve), exact_d(&both));
+    assert_eq!(exact_d(&both)[5], "185/512");
+    assert_eq!(curve["surface"], serde_json::json!([]));
+    assert_eq!(curve["first_contractive"]["surface"], Value::Null);
+    assert_eq!(curve["first_contractive"]["curve"], 3);
+    assert_eq!(surface["surface"], both["surface"]);
+    assert_eq!(surface["surface"].as_array().unwrap().len(), 6);
+    assert_eq!(surface["curve"], serde_json::json!([]));
+    // The rate bracket is of the curve constants: none without them.
+    assert!(curve["rate"].is_object() && surface["rate"].is_null());
+    // The human output prints only the kind walked.
+    let (_, text, _) = run(&["constants", "--scheme", "dlm3", "--which", "curve"]);
+    assert!(text.contains("Curves (Lemma 1") && !text.contains("Surfaces"));
+    let (_, text, _) = run(&["constants", "--scheme", "dlm3", "--which", "surface"]);
+    assert!(!text.contains("Curves (Lemma 1") && text.contains("Surfaces"));
+    // An unknown kind is a one-line error naming the possible values.
+    let (code, _, err) = run(&["constants", "--scheme", "dlm3", "--which", "sideways"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("curve, surface, both"), "{err}");
+}
+
+#[test]
 fn dlm3_paper_json_reproduces_table_1() {
     let (code, out, _) = run(&[
         "constants",

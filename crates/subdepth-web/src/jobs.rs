@@ -136,6 +136,17 @@ impl Jobs {
         self.engine.set_quiet(quiet, true);
         self.engine.set_quiet(JobKind::Depth(self.mode), false);
         match other_req {
+            // The other mode's table (the plot's second line) waits until the shown tables are
+            // done: its walk is as long as theirs, and on two cores it would take their CPU.
+            // A stale one is cleared meanwhile, so the plot never draws it for new inputs.
+            Some(o) if self.shown_running() => {
+                let o = EngineRequest::Depth(o.clone());
+                if self.engine.request(quiet) != Some(&o)
+                    && !matches!(self.engine.state(quiet), JobState::Idle)
+                {
+                    self.engine.clear(quiet);
+                }
+            }
             Some(o) => {
                 self.engine.submit(EngineRequest::Depth(o.clone()));
             }
@@ -316,6 +327,51 @@ mod tests {
 
     fn secs(t: Duration) -> f64 {
         t.as_secs_f64()
+    }
+
+    #[test]
+    fn the_other_modes_table_waits_for_the_shown_ones_and_a_stale_one_goes() {
+        let mut jobs = Jobs::default();
+        let c = |w: &str| -> ConstantsRequest {
+            serde_json::from_str(&format!(
+                r#"{{"scheme": "dlg4", "params": {{"w": "{w}"}}, "k0": 12, "which": "curve"}}"#
+            ))
+            .unwrap()
+        };
+        let d = |w: &str, mode: &str| -> DepthRequest {
+            serde_json::from_str(&format!(
+                r#"{{"scheme": "dlg4", "params": {{"w": "{w}"}}, "k0": 12, "mode": "{mode}", "beta": "1", "eps": ["1e-6"]}}"#
+            ))
+            .unwrap()
+        };
+        let submit = |jobs: &mut Jobs, w: &str| {
+            jobs.submit(&c(w), &d(w, "sound"), Some(&d(w, "paper")));
+        };
+        submit(&mut jobs, "3/40");
+        assert!(jobs.shown_running());
+        assert!(matches!(jobs.other(), Phase::Idle));
+        // The page submits every frame; the other table starts once the shown ones are done.
+        while jobs.shown_running() {
+            submit(&mut jobs, "3/40");
+            jobs.poll();
+            assert!(matches!(jobs.other(), Phase::Idle));
+        }
+        submit(&mut jobs, "3/40");
+        while jobs.poll() {}
+        let paper = d("3/40", "paper").run().unwrap();
+        assert!(matches!(jobs.other(), Phase::Done(r, _) if *r == paper));
+        // New inputs: the old other table is gone at once (the plot must not draw it), and the
+        // new one comes after the shown tables.
+        submit(&mut jobs, "1/16");
+        assert!(matches!(jobs.other(), Phase::Idle));
+        while jobs.shown_running() || jobs.other().running() || matches!(jobs.other(), Phase::Idle)
+        {
+            submit(&mut jobs, "1/16");
+            jobs.poll();
+        }
+        assert!(
+            matches!(jobs.other(), Phase::Done(r, _) if *r == d("1/16", "paper").run().unwrap())
+        );
     }
 
     #[test]

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use subdepth_core::Mode;
-use subdepth_core::constants::{MAX_K0, max_k0};
+use subdepth_core::constants::{MAX_K0, Which, max_k0};
 use subdepth_core::presets::{Preset, all_presets, preset};
 use subdepth_core::request::{ConstantsRequest, ParamValue, SchemeSpec};
 use subdepth_core::request::{DepthRequest, PolygonInput};
@@ -288,6 +288,12 @@ impl Settings {
             scheme: self.scheme_spec(),
             k0: Some(self.k0),
             mode: Some(self.mode),
+            // Only the kind the tables show: a curve's walk applies one mask per class instead
+            // of three (about half the time); choosing the other kind walks again.
+            which: Some(match self.kind {
+                Kind::Curve => Which::Curve,
+                Kind::Surface => Which::Surface,
+            }),
         }
     }
 

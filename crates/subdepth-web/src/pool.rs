@@ -9,7 +9,7 @@
 //! ([`depth_from`], `DepthRequest::start_with`) instead of walking again.
 
 use subdepth_core::Job;
-use subdepth_core::constants::{Constants, ConstantsJob};
+use subdepth_core::constants::{Constants, ConstantsJob, Which};
 use subdepth_core::depth_request::{DepthReport, DepthRequest};
 use subdepth_core::request::{ConstantsReport, DEFAULT_K0};
 
@@ -85,13 +85,18 @@ pub fn constants_of(report: &ConstantsReport) -> Constants {
 }
 
 /// Whether `depth` can take its constants from the constants request `constants`: the same
-/// scheme, mode and `K`, and a curve (the constants table walks the curve and the surface
-/// masks of its mode, so its `D_k0` are the depth walk's).
+/// scheme, mode and `K`, and a walk of the depth's kind (a curve's `D_k0` from a walk of the
+/// curves or of both; a surface's `F`, `G` from a walk of the surfaces or of both).
 pub fn reuses(depth: &DepthRequest, constants: &EngineRequest) -> bool {
     let EngineRequest::Constants(c) = constants else {
         return false;
     };
-    !depth.surface
+    let walked = match c.which.unwrap_or(Which::Both) {
+        Which::Both => true,
+        Which::Curve => !depth.surface,
+        Which::Surface => depth.surface,
+    };
+    walked
         && depth.scheme == c.scheme
         && depth.mode.unwrap_or_default() == c.mode.unwrap_or_default()
         && depth.k0.unwrap_or(DEFAULT_K0) == c.k0.unwrap_or(DEFAULT_K0)

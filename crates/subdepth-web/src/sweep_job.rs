@@ -256,6 +256,7 @@ mod tests {
                 scheme,
                 k0: Some(5),
                 mode: Some(Mode::Paper),
+                which: None,
             }
             .run()
             .unwrap();

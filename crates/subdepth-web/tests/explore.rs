@@ -56,6 +56,7 @@ fn d_of(name: &str, mode: Mode, k0: usize) -> String {
         },
         k0: Some(k0),
         mode: Some(mode),
+        which: None,
     }
     .run()
     .unwrap();

@@ -21,6 +21,12 @@ pub struct ConstantsRequest {
     pub k0: Option<usize>,
     /// Mode (default sound).
     pub mode: Option<Mode>,
+    /// Which constants to walk for: curves (`D_{k0}`, Lemma 1), surfaces (`F`, `G`, `FG`,
+    /// Lemma 2) or both (the default). A curve-only walk applies one mask per class instead of
+    /// three, so it takes about half the time; the report's other list is then empty and its
+    /// `first_contractive` entry `null`.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub which: Option<Which>,
 }
 
 /// The first k0 at which the constants drop below 1.
@@ -62,7 +68,7 @@ impl ConstantsRequest {
         let (scheme, info) = self.scheme.resolve()?;
         let mode = self.mode.unwrap_or_default();
         let k0 = self.k0.unwrap_or(DEFAULT_K0);
-        let job = ConstantsJob::new(&scheme, mode, k0, Which::Both)?;
+        let job = ConstantsJob::new(&scheme, mode, k0, self.which.unwrap_or(Which::Both))?;
         Ok((job, info, mode, k0))
     }
 
@@ -77,6 +83,13 @@ impl ConstantsRequest {
     /// };
     /// let r = req.run().unwrap();
     /// assert_eq!(r.curve[5].d.to_string(), "185/512");
+    /// assert_eq!(r.surface.len(), 6);
+    ///
+    /// // The curves alone: the same D_k0, no surface constants.
+    /// use subdepth_core::constants::Which;
+    /// let curves = ConstantsRequest { which: Some(Which::Curve), ..req }.run().unwrap();
+    /// assert_eq!(curves.curve, r.curve);
+    /// assert!(curves.surface.is_empty() && curves.first_contractive.surface.is_none());
     /// ```
     pub fn run(&self) -> Result<ConstantsReport, RequestError> {
         let (job, info, _, k0) = self.start()?;

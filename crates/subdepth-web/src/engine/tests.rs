@@ -227,6 +227,44 @@ fn a_depth_table_of_the_constants_walk_takes_its_constants() {
 }
 
 #[test]
+fn a_walk_of_one_kind_serves_that_kinds_depth_table_only() {
+    let scheme = r#""scheme": "dlg4", "params": {"w": "3/40"}, "k0": 14"#;
+    let depth = |surface: bool| {
+        depth_request(&format!(
+            r#"{{{scheme}, "beta": "1", "eps": ["1e-3", "1e-9"], "surface": {surface}}}"#
+        ))
+    };
+    for (which, surface, attached) in [
+        ("curve", false, true),
+        ("curve", true, false),
+        ("surface", true, true),
+        ("surface", false, false),
+        ("both", true, true),
+    ] {
+        let mut e = Engine::local_pool(2, Duration::from_millis(2));
+        e.submit(constants(&format!(r#"{{{scheme}, "which": "{which}"}}"#)));
+        e.submit(EngineRequest::Depth(depth(surface)));
+        let kind = JobKind::Depth(Mode::Sound);
+        assert_eq!(e.job(kind).unwrap().attached, attached, "{which} {surface}");
+        e.run_until_idle();
+        let report = e
+            .state(JobKind::Constants)
+            .done()
+            .unwrap()
+            .constants()
+            .unwrap();
+        assert_eq!(report.curve.is_empty(), which == "surface", "{which}");
+        assert_eq!(report.surface.is_empty(), which == "curve", "{which}");
+        // Attached or walking on its own, the table is the one its own request computes.
+        assert_eq!(
+            e.state(kind).done().unwrap().depth(),
+            Some(&depth(surface).run().unwrap()),
+            "{which} {surface}"
+        );
+    }
+}
+
+#[test]
 fn a_pool_gives_the_tables_of_one_walk() {
     let mut e = Engine::local_pool(2, Duration::from_millis(2));
     let c = r#"{"scheme": "weissman6", "params": {"w": "3/256"}, "k0": 16, "mode": "paper"}"#;
@@ -369,7 +407,7 @@ fn frame_asked(f: impl FnOnce() -> bool) -> (bool, Option<Duration>) {
 }
 
 #[test]
-fn only_rows_and_ends_ask_for_a_frame_at_once_and_a_quiet_tables_end_waits() {
+fn first_rows_and_ends_ask_for_a_frame_at_once_and_a_quiet_tables_end_waits() {
     let mut e = Engine::local_pool(1, Duration::from_millis(1));
     let inbox = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
     e.lanes[0] = Some(Box::new(FakeWorker {
@@ -407,15 +445,18 @@ fn only_rows_and_ends_ask_for_a_frame_at_once_and_a_quiet_tables_end_waits() {
     });
     assert_eq!(frame_asked(|| e.poll()), (false, Some(PROGRESS_REPAINT)));
     assert!(e.state(JobKind::Constants).is_running());
-    // Rows: within ROWS_REPAINT, between frames (pump) as in a frame (poll).
+    // The first rows: at once (poll asks the page for the next frame); later rows within
+    // ROWS_REPAINT, between frames (pump) as in a frame (poll).
     let partial = || WireState::Running {
         fraction: 0.6,
         partial: Some(JobOutput::Constants(Box::new(rows.clone()))),
     };
     inbox.borrow_mut().push(update(partial()));
-    assert_eq!(frame_asked(|| e.poll()), (false, Some(ROWS_REPAINT)));
+    assert_eq!(frame_asked(|| e.poll()), (true, None));
     inbox.borrow_mut().push(update(partial()));
     assert_eq!(frame_asked(|| e.pump()), (false, Some(ROWS_REPAINT)));
+    inbox.borrow_mut().push(update(partial()));
+    assert_eq!(frame_asked(|| e.poll()), (false, Some(ROWS_REPAINT)));
     // The end: at once.
     inbox.borrow_mut().push(update(WireState::Done {
         output: JobOutput::Constants(Box::new(report.clone())),
@@ -437,6 +478,8 @@ fn only_rows_and_ends_ask_for_a_frame_at_once_and_a_quiet_tables_end_waits() {
         id,
         state,
     };
+    inbox.borrow_mut().push(update(partial()));
+    assert_eq!(frame_asked(|| e.pump()), (false, Some(ROWS_REPAINT)));
     inbox.borrow_mut().push(update(partial()));
     assert_eq!(frame_asked(|| e.pump()), (false, Some(PROGRESS_REPAINT)));
     inbox.borrow_mut().push(update(WireState::Done {

@@ -52,10 +52,17 @@ impl Engine {
         }
         let mut fed = None;
         let mut shown = Change::End;
+        // A job's first rows are drawn at once (D_1..D_12 within tens of milliseconds); later
+        // rows share frames.
+        let rows = if matches!(&job.state, JobState::Running(p) if p.partial.is_none()) {
+            Change::End
+        } else {
+            Change::Rows
+        };
         match u.state {
             WireState::Running { fraction, partial } => {
                 shown = if partial.is_some() {
-                    Change::Rows
+                    rows
                 } else {
                     Change::Progress
                 };
@@ -73,7 +80,7 @@ impl Engine {
                 JobOutput::Depth(r) if r.rows.len() < job.k() => {
                     let f = job.fraction();
                     job.set_running(f, Some(JobOutput::Depth(r)));
-                    shown = Change::Rows;
+                    shown = rows;
                 }
                 output => {
                     fed = output.constants().cloned();

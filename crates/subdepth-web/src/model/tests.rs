@@ -88,6 +88,20 @@ fn typed_rules_round_trip() {
 }
 
 #[test]
+fn the_constants_request_walks_the_kind_shown() {
+    let mut s = Settings::default();
+    assert_eq!(s.kind, Kind::Curve);
+    let v = serde_json::to_value(s.constants_request()).unwrap();
+    assert_eq!(v["which"], "curve");
+    s.kind = Kind::Surface;
+    let v = serde_json::to_value(s.constants_request()).unwrap();
+    assert_eq!(v["which"], "surface");
+    // The depth table of the kind shown reuses that walk.
+    let c = crate::requests::EngineRequest::Constants(s.constants_request());
+    assert!(crate::pool::reuses(&s.depth_request(s.mode), &c));
+}
+
+#[test]
 fn depth_request_shape() {
     let mut s = Settings {
         eps: "1e-3, 2^-20".into(),
