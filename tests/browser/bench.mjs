@@ -128,6 +128,7 @@ const gaps = { idle: stats(idle), drawing: stats(drawing), job: stats(during) };
 const diff = (k) => Math.round((gaps.job[k] - gaps.drawing[k]) * 10) / 10;
 console.log(`bench-web: weissman6, w = 3/256, K = ${K}, sound mode, 1400×1000`);
 console.log(`  UI (input events): rows 1..12 after ${ui.firstRows} ms, full D table after ${ui.dTable} ms, full depth table after ${ui.depthTable} ms`);
+console.log(`  the page's engine, submission to result (without the frame that shows it): constants ${r1(done.constants_took_ms ?? NaN)} ms, depth ${r1(done.depth_took_ms ?? NaN)} ms: ÷ native ${(done.constants_took_ms / nc.ms).toFixed(2)} and ${(done.depth_took_ms / nd.ms).toFixed(2)}`);
 console.log(`  native CLI (best of 3): constants ${r1(nc.ms)} ms ${JSON.stringify(nc.runs)}, depth ${r1(nd.ms)} ms ${JSON.stringify(nd.runs)}; the D table shown equals the CLI's JSON: ${same}`);
 console.log(`  window.subdepth.run (a worker, no UI): constants ${r1(direct.constants)} ms, depth ${r1(direct.depth)} ms: wasm / native ${(direct.constants / nc.ms).toFixed(2)} and ${(direct.depth / nd.ms).toFixed(2)}`);
 console.log(`  ratio UI / native: D table ${ratio.dTable.toFixed(2)}, depth table ${ratio.depthTable.toFixed(2)} (target <= 1.5)`);
@@ -135,4 +136,4 @@ console.log(`  rAF gaps (ms): idle ${JSON.stringify(gaps.idle)}; drawing every f
 console.log(`  job minus drawing: median ${diff("median")} ms, p90 ${diff("p90")} ms, max ${diff("max")} ms (target: no computation-caused gap above 50 ms)`);
 console.log(`  main thread in Engine::poll during the job: ${JSON.stringify(engine)}; frames egui drew during the job: ${eguiFrames}`);
 console.log(`  screenshot: ${shot}`);
-console.log(JSON.stringify({ K, ui, native: { constants: r1(nc.ms), depth: r1(nd.ms) }, worker: direct, ratio, gaps, engine, same }));
+console.log(JSON.stringify({ K, ui, engine_took: { constants: done.constants_took_ms, depth: done.depth_took_ms }, native: { constants: r1(nc.ms), depth: r1(nd.ms) }, worker: direct, ratio, gaps, engine, same }));

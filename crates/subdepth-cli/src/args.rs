@@ -125,7 +125,7 @@ pub(crate) struct ConstantsArgs {
     /// sound (default) or paper.
     #[arg(long, value_enum, default_value_t = ModeArg::Sound)]
     pub(crate) mode: ModeArg,
-    /// Which constants: curves (D_k0), surfaces (F, G, FG) or both (default). A curve-only walk
+    /// Which constants: curves (`D_k0`), surfaces (F, G, FG) or both (default). A curve-only walk
     /// takes about half the time; the other table is then empty.
     #[arg(long, value_enum, default_value_t = WhichArg::Both)]
     pub(crate) which: WhichArg,
@@ -137,7 +137,7 @@ pub(crate) struct ConstantsArgs {
 /// `--which curve|surface|both` of `constants`.
 #[derive(ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) enum WhichArg {
-    /// D_k0 only (Lemma 1).
+    /// `D_k0` only (Lemma 1).
     Curve,
     /// F, G, FG only (Lemma 2).
     Surface,

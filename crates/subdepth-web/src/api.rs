@@ -58,6 +58,11 @@ pub struct ShownState {
     pub fraction: Option<f64>,
     /// Its expected remaining time in milliseconds, once known.
     pub eta_ms: Option<f64>,
+    /// The wall time of the constants job from its submission to its result (the engine's,
+    /// without the frame that shows it), in milliseconds, once done.
+    pub constants_took_ms: Option<f64>,
+    /// The same for the depth job.
+    pub depth_took_ms: Option<f64>,
     /// The result tab shown.
     pub tab: String,
     /// The last notice (toast) shown, e.g. "Copied the CSV table to the clipboard.".

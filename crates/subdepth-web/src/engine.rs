@@ -60,6 +60,11 @@ mod updates;
 
 pub use later::{PUMP_BUDGET, READ_BUDGET};
 
+/// "At once": the shortest delay of a repaint request. egui draws two frames for an immediate
+/// request (`request_repaint`) and one for a delayed one, and the second would draw the same
+/// tables again.
+pub const NEXT_FRAME: Duration = Duration::from_millis(1);
+
 /// What an update changed, by how soon the page should draw it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Change {
@@ -77,7 +82,7 @@ impl Change {
     /// How soon a frame should show it (an end: at once).
     fn repaint_after(self) -> Duration {
         match self {
-            Change::End => Duration::ZERO,
+            Change::End => NEXT_FRAME,
             Change::Rows => ROWS_REPAINT,
             Change::None | Change::Progress => PROGRESS_REPAINT,
         }
@@ -425,24 +430,20 @@ impl Engine {
     /// should repaint (something changed, or a job is still running).
     pub fn poll(&mut self) -> bool {
         let (change, left) = self.advance(None, READ_BUDGET);
-        if left && !repaint::pump_soon() {
+        if self.lanes.iter().flatten().any(|l| l.busy_here()) || (left && !repaint::pump_soon()) {
             return true;
         }
-        if change == Change::End || self.lanes.iter().flatten().any(|l| l.busy_here()) {
-            return true;
-        }
-        if change == Change::None && !self.busy() {
-            return false;
-        }
-        // Jobs in workers: with a repaint context, new rows are drawn within ROWS_REPAINT and
-        // the percentage every PROGRESS_REPAINT (an end at once), so the page does not draw
-        // continuously while a walk runs; without one, repaint every frame.
+        // Jobs in workers: with a repaint context, an end is drawn in the next frame, new rows
+        // within ROWS_REPAINT and the percentage every PROGRESS_REPAINT, so the page does not
+        // draw continuously while a walk runs; without one, repaint every frame.
         REPAINT.with(|r| match r.borrow().as_ref() {
             Some(ctx) => {
-                ctx.request_repaint_after(change.repaint_after());
+                if change != Change::None || self.busy() {
+                    ctx.request_repaint_after(change.repaint_after());
+                }
                 false
             }
-            None => true,
+            None => change != Change::None || left || self.busy(),
         })
     }
 
@@ -457,10 +458,7 @@ impl Engine {
         if change != Change::None {
             REPAINT.with(|r| {
                 if let Some(ctx) = r.borrow().as_ref() {
-                    match change {
-                        Change::End => ctx.request_repaint(),
-                        c => ctx.request_repaint_after(c.repaint_after()),
-                    }
+                    ctx.request_repaint_after(change.repaint_after());
                 }
             });
         }

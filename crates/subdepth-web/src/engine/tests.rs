@@ -445,24 +445,24 @@ fn first_rows_and_ends_ask_for_a_frame_at_once_and_a_quiet_tables_end_waits() {
     });
     assert_eq!(frame_asked(|| e.poll()), (false, Some(PROGRESS_REPAINT)));
     assert!(e.state(JobKind::Constants).is_running());
-    // The first rows: at once (poll asks the page for the next frame); later rows within
-    // ROWS_REPAINT, between frames (pump) as in a frame (poll).
+    // The first rows: in the next frame; later rows within ROWS_REPAINT, between frames
+    // (pump) as in a frame (poll).
     let partial = || WireState::Running {
         fraction: 0.6,
         partial: Some(JobOutput::Constants(Box::new(rows.clone()))),
     };
     inbox.borrow_mut().push(update(partial()));
-    assert_eq!(frame_asked(|| e.poll()), (true, None));
+    assert_eq!(frame_asked(|| e.poll()), (false, Some(NEXT_FRAME)));
     inbox.borrow_mut().push(update(partial()));
     assert_eq!(frame_asked(|| e.pump()), (false, Some(ROWS_REPAINT)));
     inbox.borrow_mut().push(update(partial()));
     assert_eq!(frame_asked(|| e.poll()), (false, Some(ROWS_REPAINT)));
-    // The end: at once.
+    // The end: at once, as one frame (a delay of NEXT_FRAME, not egui's two for ZERO).
     inbox.borrow_mut().push(update(WireState::Done {
         output: JobOutput::Constants(Box::new(report.clone())),
         text: None,
     }));
-    assert_eq!(frame_asked(|| e.pump()), (false, Some(Duration::ZERO)));
+    assert_eq!(frame_asked(|| e.pump()), (false, Some(NEXT_FRAME)));
     assert_eq!(
         e.state(JobKind::Constants).done().unwrap().constants(),
         Some(&report)
