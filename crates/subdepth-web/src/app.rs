@@ -254,6 +254,12 @@ impl CalcApp {
             }
         });
         self.toast_ui(&ctx);
+        // Inputs edited in this frame (K confirmed, w typed): submit now, not in the next
+        // frame's tick, so the workers start while this frame is drawn and its first rows can
+        // be in the next one (with software rendering a frame is 50-100 ms).
+        if self.validated.as_ref() != Some(&self.settings) && self.tick() {
+            ctx.request_repaint();
+        }
     }
 
     fn two_panes(&mut self, ui: &mut egui::Ui) {
