@@ -51,8 +51,35 @@ fn arity_name(m: usize) -> String {
     format!("{m} ({word})")
 }
 
-/// The width of one rule entry: its label (`a0[12]`) and a field wide enough for `-1/16 - 3w`.
+/// The narrowest rule entry: its label (`a0[12]`) and a field wide enough for `-1/16 - 3w`.
 const RULE_BLOCK_WIDTH: f32 = 120.0;
+
+/// The widest a rule entry grows for a long coefficient (`-1/18 - mu/6`), before the pane's
+/// width caps it.
+const RULE_BLOCK_MAX: f32 = 300.0;
+
+/// The block width of the rules' entries: wide enough for the longest of `texts` (the label,
+/// the text and the field's margins), from [`RULE_BLOCK_WIDTH`] to [`RULE_BLOCK_MAX`] and at
+/// most `room`.
+fn rule_block_width(ui: &egui::Ui, texts: &[String], room: f32) -> f32 {
+    let font = egui::TextStyle::Body.resolve(ui.style());
+    let widest = ui.ctx().fonts_mut(|f| {
+        texts
+            .iter()
+            .map(|t| {
+                f.layout_no_wrap(t.clone(), font.clone(), egui::Color32::WHITE)
+                    .size()
+                    .x
+            })
+            .fold(0.0, f32::max)
+    });
+    // The label `a0[12]` at the small size, the spacing, and the field's inner margins.
+    let label = 44.0;
+    let margins = 2.0 * ui.spacing().button_padding.x + 12.0;
+    (label + widest + margins)
+        .clamp(RULE_BLOCK_WIDTH, RULE_BLOCK_MAX)
+        .min(room.max(RULE_BLOCK_WIDTH))
+}
 
 impl CalcApp {
     pub(crate) fn scheme_editor(&mut self, ui: &mut egui::Ui) {
@@ -205,6 +232,28 @@ impl CalcApp {
 
     fn rules_ui(&mut self, ui: &mut egui::Ui) {
         let m = self.settings.arity();
+        // One block width for every rule's entries (columns line up across the rules),
+        // measured from the entries but held while one of them is being edited, so typing
+        // never moves the fields (the width follows once the edit ends).
+        let held = egui::Id::unique("rule-width");
+        let editing = self
+            .settings
+            .rules()
+            .iter()
+            .enumerate()
+            .any(|(rule, texts)| {
+                (0..texts.len())
+                    .any(|i| ui.memory(|m| m.has_focus(egui::Id::unique(("rule", rule, i)))))
+            });
+        let width = match ui.data(|d| d.get_temp::<f32>(held)) {
+            Some(w) if editing => w,
+            _ => {
+                let all: Vec<String> = self.settings.rules().concat();
+                let w = rule_block_width(ui, &all, ui.available_width());
+                ui.data_mut(|d| d.insert_temp(held, w));
+                w
+            }
+        };
         for rule in 0..m {
             let name = format!("a{rule}");
             let what = match (m, rule) {
@@ -223,7 +272,7 @@ impl CalcApp {
             // stay together after the last entry, or on a row of their own when there is no room.
             // (horizontal_wrapped measured each block by its own width and could split + from −.)
             let spacing = ui.spacing().item_spacing.x;
-            let block = egui::vec2(RULE_BLOCK_WIDTH, ui.spacing().interact_size.y);
+            let block = egui::vec2(width, ui.spacing().interact_size.y);
             let buttons_width = 2.0 * 26.0 + 2.0 * spacing;
             let fit = ((ui.available_width() + spacing) / (block.x + spacing)).floor() as usize;
             let n = texts.len().max(1);

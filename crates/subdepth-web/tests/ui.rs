@@ -267,6 +267,69 @@ fn six_point_rules_wrap_cleanly() {
 }
 
 #[test]
+fn long_entries_are_shown_whole_and_typing_moves_nothing() {
+    // hids4's a1 has entries like `-1/18 - mu/6`, wider than the narrowest field.
+    for (w, hgt) in [(1400.0, 1000.0), (390.0, 844.0)] {
+        let mut h = harness_sized(CalcApp::from_fragment("#scheme=hids4&p.mu=1/12"), w, hgt);
+        h.run();
+        let font = egui::TextStyle::Body.resolve(&h.ctx.global_style());
+        let ctx = h.ctx.clone();
+        let text_width = |t: &str| {
+            ctx.fonts_mut(|f| {
+                f.layout_no_wrap(t.to_string(), font.clone(), egui::Color32::WHITE)
+                    .size()
+                    .x
+            })
+        };
+        let widest = text_width("-1/18 - mu/6");
+        let fields: Vec<egui::Rect> = (0..4)
+            .map(|i| h.get_by_label(&format!("a1[{i}]")).rect())
+            .collect();
+        for (i, r) in fields.iter().enumerate() {
+            assert!(r.width() >= widest + 4.0, "{w}: a1[{i}] {r:?} < {widest}");
+            assert!(r.right() <= w, "{w}: a1[{i}] inside the window");
+            assert!(
+                (r.width() - fields[0].width()).abs() < 0.5,
+                "{w}: equal widths"
+            );
+            // The other rules' columns line up with these.
+            let a0 = h.get_by_label(&format!("a0[{i}]")).rect();
+            assert!((a0.width() - r.width()).abs() < 0.5, "{w}: a0[{i}] as wide");
+        }
+        // Typing a longer entry: the fields and what is below them stay where they are.
+        let below = h.get_by_label("β").rect();
+        h.get_by_label("a1[0]").focus();
+        h.run();
+        h.key_press(Key::End);
+        h.run();
+        for c in " + 1/1000".chars() {
+            h.get_by_label("a1[0]").type_text(&c.to_string());
+            h.run();
+        }
+        assert!(h.get_by_label("a1[0]").is_focused());
+        assert_eq!(
+            h.get_by_label("a1[3]").rect(),
+            fields[3],
+            "{w}: a1[3] stays"
+        );
+        assert_eq!(
+            h.get_by_label("β").rect(),
+            below,
+            "{w}: nothing below moves"
+        );
+        // Once the edit ends, the fields widen to show the longer entry whole.
+        h.key_press(Key::Escape);
+        h.run();
+        h.run();
+        assert!(!h.get_by_label("a1[0]").is_focused());
+        let longer = text_width("-1/18 - mu/6 + 1/1000");
+        let r = h.get_by_label("a1[0]").rect();
+        assert!(r.width() >= longer + 4.0, "{w}: {r:?} < {longer}");
+        assert!(r.right() <= w, "{w}: inside the window");
+    }
+}
+
+#[test]
 fn copying_moves_no_widget() {
     let mut h = harness(CalcApp::default());
     h.run();
