@@ -88,8 +88,17 @@ impl CalcApp {
 
     /// An app restored from a permalink fragment.
     pub fn from_fragment(fragment: &str) -> Self {
-        let (s, problems) = Settings::from_fragment(fragment);
+        let (s, mut problems) = Settings::from_fragment(fragment);
         let mut app = Self::new(s);
+        let key = format!("{}=", crate::sweep_panel::LINK_KEY);
+        if let Some(range) = fragment
+            .trim_start_matches('#')
+            .split('&')
+            .find_map(|p| p.strip_prefix(&key))
+            && let Err(e) = app.sweep.set_link(&crate::fragment::decode(range))
+        {
+            problems.push(e);
+        }
         app.link_problems = problems;
         app
     }
@@ -125,7 +134,16 @@ impl CalcApp {
 
     /// The permalink fragment of the current settings.
     pub fn fragment(&self) -> String {
-        self.settings.to_fragment()
+        let mut f = self.settings.to_fragment();
+        // The sweep's range, when it is not the scheme's default.
+        if let Some(range) = self.sweep.link() {
+            f.push_str(&format!(
+                "&{}={}",
+                crate::sweep_panel::LINK_KEY,
+                crate::fragment::encode(&range)
+            ));
+        }
+        f
     }
 
     /// The longest time one frame spent computing so far.

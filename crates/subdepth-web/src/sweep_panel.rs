@@ -32,6 +32,9 @@ pub struct SweepState {
     pub applied: [String; 4],
     pinned: Option<String>,
     hover: Option<String>,
+    /// A range from the permalink (`sweep=FROM:TO:STEP:K0`), applied when the fields are next
+    /// filled for the scheme, instead of its default range.
+    linked: Option<[String; 4]>,
     /// The last value a click on the chart set.
     pub set: Option<String>,
 }
@@ -78,7 +81,37 @@ fn default_range(scheme: Option<&str>, param: &str) -> [String; 3] {
     }
 }
 
+/// The permalink key of the sweep's range.
+pub const LINK_KEY: &str = "sweep";
+
 impl SweepState {
+    /// The applied range as the permalink writes it (`FROM:TO:STEP:K0`), or `None` while it is
+    /// the scheme's default (the link stays short).
+    pub fn link(&self) -> Option<String> {
+        let (scheme, param) = self.filled_for.as_ref()?;
+        let [a, b, c] = default_range(scheme.as_deref(), param);
+        let default = [a, b, c, DEFAULT_SWEEP_K0.to_string()];
+        let applied: Vec<&str> = self.applied.iter().map(|s| s.trim()).collect();
+        (applied != default.iter().map(String::as_str).collect::<Vec<_>>())
+            .then(|| applied.join(":"))
+    }
+
+    /// Takes a range from a permalink (`FROM:TO:STEP:K0`): it fills the fields the next time
+    /// they are filled for a scheme. Four parts or an error naming what is wrong.
+    pub fn set_link(&mut self, text: &str) -> Result<(), String> {
+        let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+        match parts[..] {
+            [a, b, c, k] if parts.iter().all(|p| !p.is_empty()) => {
+                self.linked = Some([a.into(), b.into(), c.into(), k.into()]);
+                self.filled_for = None;
+                Ok(())
+            }
+            _ => Err(format!(
+                "{LINK_KEY} must be FROM:TO:STEP:K0, e.g. 0:1/8:1/400:8 (got '{text}')"
+            )),
+        }
+    }
+
     /// Asks for the rate bracket of the finished constants table `report` (the same table again
     /// does nothing).
     pub fn ask_rate(&mut self, report: &subdepth_core::request::ConstantsReport) {
@@ -205,7 +238,7 @@ impl CalcApp {
         if self.sweep.filled_for.as_ref() != Some(&key) {
             let [a, b, c] = default_range(scheme.as_deref(), &param);
             let k0 = DEFAULT_SWEEP_K0.to_string();
-            self.sweep.fields = [a, b, c, k0];
+            self.sweep.fields = self.sweep.linked.take().unwrap_or([a, b, c, k0]);
             self.sweep.applied = self.sweep.fields.clone();
             self.sweep.param = param;
             self.sweep.filled_for = Some(key);

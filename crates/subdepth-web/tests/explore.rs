@@ -156,3 +156,46 @@ fn sweep_without_a_parameter_says_so() {
             .is_some()
     );
 }
+
+#[test]
+fn the_sweep_range_is_in_the_permalink() {
+    // A range typed into the Sweep tab's fields is in the link, and the link restores it.
+    let app = CalcApp::from_fragment("#scheme=dlg4&K=8&tab=sweep&sweep=0:1/16:1/160:6");
+    assert!(app.link_problems.is_empty(), "{:?}", app.link_problems);
+    let mut h = harness(app, 1400.0, 1600.0);
+    h.run();
+    let s = h.state().sweep_shown();
+    assert_eq!(s.status, "done", "{s:?}");
+    // 0, 1/160, …, 1/16: 11 samples, each its own walk to k0 = 6.
+    assert_eq!(
+        (s.range.as_str(), s.samples, s.total),
+        ("0:1/16:1/160", 11, 11)
+    );
+    let link = h.state().fragment();
+    assert!(
+        link.contains("sweep=0%3A1%2F16%3A1%2F160%3A6") || link.contains("sweep=0:1/16:1/160:6"),
+        "{link}"
+    );
+    let again = CalcApp::from_fragment(&link);
+    let mut h2 = harness(again, 1400.0, 1600.0);
+    h2.run();
+    assert_eq!(h2.state().sweep_shown().range, "0:1/16:1/160");
+    assert_eq!(h2.state().fragment(), link, "the link round-trips");
+    // The default range writes no key (the link stays short).
+    let mut h3 = harness(
+        CalcApp::from_fragment("#scheme=dlg4&K=8&tab=sweep"),
+        1400.0,
+        1600.0,
+    );
+    h3.run();
+    assert_eq!(h3.state().sweep_shown().range, "0:1/8:1/400");
+    assert!(!h3.state().fragment().contains("sweep="));
+    // A malformed range is a problem named in the link's report, and the default is used.
+    let bad = CalcApp::from_fragment("#scheme=dlg4&sweep=0:1/8");
+    assert_eq!(bad.link_problems.len(), 1);
+    assert!(
+        bad.link_problems[0].contains("FROM:TO:STEP:K0"),
+        "{:?}",
+        bad.link_problems
+    );
+}
