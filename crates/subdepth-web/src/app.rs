@@ -90,12 +90,11 @@ impl CalcApp {
     pub fn from_fragment(fragment: &str) -> Self {
         let (s, mut problems) = Settings::from_fragment(fragment);
         let mut app = Self::new(s);
-        let key = format!("{}=", crate::sweep_panel::LINK_KEY);
-        if let Some(range) = fragment
-            .trim_start_matches('#')
-            .split('&')
-            .find_map(|p| p.strip_prefix(&key))
-            && let Err(e) = app.sweep.set_link(&crate::fragment::decode(range))
+        let linked = crate::fragment::pairs(fragment)
+            .into_iter()
+            .find(|(k, _)| k == crate::sweep_panel::LINK_KEY);
+        if let Some((_, range)) = linked
+            && let Err(e) = app.sweep.set_link(&range)
         {
             problems.push(e);
         }

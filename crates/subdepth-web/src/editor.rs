@@ -58,24 +58,36 @@ const RULE_BLOCK_WIDTH: f32 = 120.0;
 /// width caps it.
 const RULE_BLOCK_MAX: f32 = 300.0;
 
-/// The block width of the rules' entries: wide enough for the longest of `texts` (the label,
-/// the text and the field's margins), from [`RULE_BLOCK_WIDTH`] to [`RULE_BLOCK_MAX`] and at
-/// most `room`.
-fn rule_block_width(ui: &egui::Ui, texts: &[String], room: f32) -> f32 {
-    let font = egui::TextStyle::Body.resolve(ui.style());
-    let widest = ui.ctx().fonts_mut(|f| {
-        texts
+/// The block width of the rules' entries: wide enough for the widest label (`a2[11]`, small
+/// text) beside the longest entry of `rules` (body text, with the field's margins), from
+/// [`RULE_BLOCK_WIDTH`] to [`RULE_BLOCK_MAX`] and at most `room`.
+fn rule_block_width(ui: &egui::Ui, rules: &[&[String]], room: f32) -> f32 {
+    let style = ui.style();
+    let (body, small) = (
+        egui::TextStyle::Body.resolve(style),
+        egui::TextStyle::Small.resolve(style),
+    );
+    let longest = rules.iter().map(|r| r.len()).max().unwrap_or(1);
+    let label = format!(
+        "a{}[{}]",
+        rules.len().saturating_sub(1),
+        longest.saturating_sub(1)
+    );
+    let (label, widest) = ui.ctx().fonts_mut(|f| {
+        let mut width = |t: &str, font: &egui::FontId| {
+            f.layout_no_wrap(t.to_owned(), font.clone(), egui::Color32::WHITE)
+                .size()
+                .x
+        };
+        let widest = rules
             .iter()
-            .map(|t| {
-                f.layout_no_wrap(t.clone(), font.clone(), egui::Color32::WHITE)
-                    .size()
-                    .x
-            })
-            .fold(0.0, f32::max)
+            .flat_map(|r| r.iter())
+            .map(|t| width(t, &body))
+            .fold(0.0, f32::max);
+        (width(&label, &small), widest)
     });
-    // The label `a0[12]` at the small size, the spacing, and the field's inner margins.
-    let label = 44.0;
-    let margins = 2.0 * ui.spacing().button_padding.x + 12.0;
+    // The label's spacing (2 px) and the field's inner margins and frame.
+    let margins = 2.0 + 2.0 * ui.spacing().button_padding.x + 12.0;
     (label + widest + margins)
         .clamp(RULE_BLOCK_WIDTH, RULE_BLOCK_MAX)
         .min(room.max(RULE_BLOCK_WIDTH))
@@ -248,8 +260,7 @@ impl CalcApp {
         let width = match ui.data(|d| d.get_temp::<f32>(held)) {
             Some(w) if editing => w,
             _ => {
-                let all: Vec<String> = self.settings.rules().concat();
-                let w = rule_block_width(ui, &all, ui.available_width());
+                let w = rule_block_width(ui, &self.settings.rules(), ui.available_width());
                 ui.data_mut(|d| d.insert_temp(held, w));
                 w
             }
@@ -357,13 +368,7 @@ impl CalcApp {
                 );
             place("pad", pad.rect);
             if pad.clicked() {
-                let n = self
-                    .settings
-                    .rules()
-                    .iter()
-                    .map(|r| r.len())
-                    .max()
-                    .unwrap_or(1);
+                let n = self.settings.longest_rule();
                 for e in 0..m {
                     self.settings.rule_mut(e).resize(n, "0".into());
                 }

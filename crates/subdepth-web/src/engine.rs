@@ -89,13 +89,13 @@ impl Change {
     }
 }
 
-use repaint::{POLL_STATS, REPAINT};
+use repaint::POLL_STATS;
+#[cfg(target_arch = "wasm32")]
+pub(crate) use repaint::arrived;
 pub use repaint::{
     PROGRESS_REPAINT, PollStats, ROWS_REPAINT, poll_stats, reset_poll_stats, set_pump,
     set_repaint_context,
 };
-#[cfg(target_arch = "wasm32")]
-pub(crate) use repaint::{arrived, wakes};
 
 #[cfg(target_arch = "wasm32")]
 thread_local! {
@@ -433,18 +433,13 @@ impl Engine {
         if self.lanes.iter().flatten().any(|l| l.busy_here()) || (left && !repaint::pump_soon()) {
             return true;
         }
+        if change == Change::None && !self.busy() {
+            return false;
+        }
         // Jobs in workers: with a repaint context, an end is drawn in the next frame, new rows
         // within ROWS_REPAINT and the percentage every PROGRESS_REPAINT, so the page does not
         // draw continuously while a walk runs; without one, repaint every frame.
-        REPAINT.with(|r| match r.borrow().as_ref() {
-            Some(ctx) => {
-                if change != Change::None || self.busy() {
-                    ctx.request_repaint_after(change.repaint_after());
-                }
-                false
-            }
-            None => change != Change::None || left || self.busy(),
-        })
+        !repaint::ask_frame(change.repaint_after())
     }
 
     /// Between frames, when a worker's message arrived: the work of a [`poll`](Self::poll)
@@ -456,11 +451,7 @@ impl Engine {
     pub fn pump(&mut self) -> bool {
         let (change, left) = self.advance(Some(Duration::ZERO), PUMP_BUDGET);
         if change != Change::None {
-            REPAINT.with(|r| {
-                if let Some(ctx) = r.borrow().as_ref() {
-                    ctx.request_repaint_after(change.repaint_after());
-                }
-            });
+            repaint::ask_frame(change.repaint_after());
         }
         left
     }

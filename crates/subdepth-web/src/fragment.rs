@@ -36,6 +36,28 @@ pub fn decode(text: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
+/// The `key=value` pairs of a permalink fragment (with or without `#`), decoded, in order (a
+/// bare `key` has the value `""`).
+///
+/// ```
+/// use subdepth_web::fragment::pairs;
+/// assert_eq!(
+///     pairs("#scheme=dlg4&eps=1e-3,%201e-5&both"),
+///     [("scheme".into(), "dlg4".into()), ("eps".into(), "1e-3, 1e-5".into()), ("both".into(), String::new())]
+/// );
+/// ```
+pub fn pairs(fragment: &str) -> Vec<(String, String)> {
+    let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
+    fragment
+        .split('&')
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            let (k, v) = p.split_once('=').unwrap_or((p, ""));
+            (decode(k), decode(v))
+        })
+        .collect()
+}
+
 fn hex(b: u8) -> Option<u8> {
     (b as char).to_digit(16).map(|d| d as u8)
 }

@@ -42,6 +42,14 @@ impl<'a, T> Phase<'a, T> {
         matches!(self, Phase::Running(..))
     }
 
+    /// The wall time from submission to the result, once done.
+    pub fn took(&self) -> Option<Duration> {
+        match self {
+            Phase::Done(_, t) => Some(*t),
+            _ => None,
+        }
+    }
+
     /// The rows to show: the final report, or those finished so far.
     pub fn rows(&self) -> Option<&'a T> {
         match self {

@@ -106,14 +106,14 @@ mod web {
             let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(
                 move |e: web_sys::MessageEvent| {
                     if let Some(s) = e.data().as_string() {
-                        let wakes = crate::engine::wakes(&s);
+                        // Only schedules (a pump or a frame): the message is in the inbox first.
+                        crate::engine::arrived(&s);
                         i.borrow_mut().messages.push(s);
-                        crate::engine::arrived(wakes);
                     } else if let Ok(err) = js_sys::Reflect::get(&e.data(), &"fatal".into())
                         && let Some(s) = err.as_string()
                     {
                         i.borrow_mut().dead = Some(s);
-                        crate::engine::arrived(true);
+                        crate::engine::arrived("\"failed\"");
                     }
                 },
             );
@@ -122,7 +122,7 @@ mod web {
                 Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(move |e: web_sys::ErrorEvent| {
                     e.prevent_default();
                     i.borrow_mut().dead = Some(e.message());
-                    crate::engine::arrived(true);
+                    crate::engine::arrived("\"failed\"");
                 });
             worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
             worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));

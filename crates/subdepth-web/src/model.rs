@@ -208,6 +208,12 @@ impl Settings {
         r
     }
 
+    /// The number of entries of the longest rule: what Pad with zeros extends the others to,
+    /// and the mask length the walk's cost estimate counts.
+    pub fn longest_rule(&self) -> usize {
+        self.rules().iter().map(|r| r.len()).max().unwrap_or(1)
+    }
+
     /// The rule `a_e` (`e < arity`), to edit.
     pub fn rule_mut(&mut self, e: usize) -> &mut Vec<String> {
         match e {
@@ -386,15 +392,7 @@ impl Settings {
     pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
         let mut s = Settings::default();
         let mut problems = Vec::new();
-        let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
-        let pairs: Vec<(String, String)> = fragment
-            .split('&')
-            .filter(|p| !p.is_empty())
-            .map(|p| {
-                let (k, v) = p.split_once('=').unwrap_or((p, ""));
-                (decode(k), decode(v))
-            })
-            .collect();
+        let pairs = crate::fragment::pairs(fragment);
         let get = |key: &str| pairs.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
         if let Some(name) = get("scheme") {
             match preset(&name) {

@@ -87,13 +87,7 @@ impl CalcApp {
             mark_error(ui, &field, k_error.is_some() || self.errors.k.is_some());
         });
         // One slot: the K error, or the confirmation of an expensive walk, or the cost.
-        let len = self
-            .settings
-            .rules()
-            .iter()
-            .map(|r| r.len())
-            .max()
-            .unwrap_or(1);
+        let len = self.settings.longest_rule();
         if let Some(k) = self.k_pending {
             let t = self.jobs.expected(k, m, len);
             ui.horizontal_wrapped(|ui| {

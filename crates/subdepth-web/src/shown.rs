@@ -83,14 +83,8 @@ impl CalcApp {
             depth_status: ds,
             fraction: progress.map(|p| p.fraction),
             eta_ms: progress.and_then(|p| p.eta).map(|d| d.as_secs_f64() * 1e3),
-            constants_took_ms: match c {
-                Phase::Done(_, t) => Some(t.as_secs_f64() * 1e3),
-                _ => None,
-            },
-            depth_took_ms: match d {
-                Phase::Done(_, t) => Some(t.as_secs_f64() * 1e3),
-                _ => None,
-            },
+            constants_took_ms: c.took().map(|t| t.as_secs_f64() * 1e3),
+            depth_took_ms: d.took().map(|t| t.as_secs_f64() * 1e3),
             tab: self.settings.tab.as_str().into(),
             notice: self.toast.as_ref().map(|t| t.0.clone()),
             copied: self.last_copy.clone(),

@@ -27,7 +27,7 @@ pub fn set_repaint_context(ctx: &egui::Context) {
 
 /// Whether a worker's message changes more than the percentage: rows, a result, an end.
 #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
-pub(crate) fn wakes(message: &str) -> bool {
+pub(super) fn wakes(message: &str) -> bool {
     ["\"partial\":{", "\"done\"", "\"failed\"", "\"cancelled\""]
         .iter()
         .any(|k| message.contains(k))
@@ -35,6 +35,18 @@ pub(crate) fn wakes(message: &str) -> bool {
 
 thread_local! {
     static PUMP: std::cell::RefCell<Option<Box<dyn Fn()>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Asks the registered repaint context for a frame within `after`; false if none is registered
+/// (natively and in tests without one, the caller repaints every frame instead).
+pub(super) fn ask_frame(after: Duration) -> bool {
+    REPAINT.with(|r| match r.borrow().as_ref() {
+        Some(ctx) => {
+            ctx.request_repaint_after(after);
+            true
+        }
+        None => false,
+    })
 }
 
 /// Registers how the web page schedules a [`super::Engine::pump`] of its engine in a task of
@@ -55,16 +67,12 @@ pub(super) fn pump_soon() -> bool {
     })
 }
 
-/// A worker's message arrived (already in its lane's inbox): a pump reads it soon, or, without
-/// one, a frame does (asked for when the message [`wakes`]).
+/// A worker's message arrived: a pump reads it soon, or, without one, a frame does (asked for
+/// when the message [`wakes`]; only then is the message scanned).
 #[cfg(target_arch = "wasm32")]
-pub(crate) fn arrived(wakes: bool) {
-    if !pump_soon() && wakes {
-        REPAINT.with(|r| {
-            if let Some(ctx) = r.borrow().as_ref() {
-                ctx.request_repaint();
-            }
-        });
+pub(crate) fn arrived(message: &str) {
+    if !pump_soon() && wakes(message) {
+        ask_frame(super::NEXT_FRAME);
     }
 }
 
